@@ -1,0 +1,83 @@
+// Domain types shared by the cores of every component: SI units, Eigen, no DDS.
+// IDL messages are converted to and from these once, at the node boundary (convert.hpp).
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace edgefly {
+
+constexpr double kGravity_mps2 = 9.80665;
+
+/// Nanoseconds on some clock (see clock.hpp); int64 covers ±292 years.
+using TimeNs = std::int64_t;
+
+constexpr double ns_to_s(TimeNs t_ns) { return static_cast<double>(t_ns) * 1e-9; }
+constexpr TimeNs s_to_ns(double t_s) { return static_cast<TimeNs>(t_s * 1e9); }
+
+/// One odometry sample of the vehicle, as nav_msgs/Odometry carries it in edgefly.
+struct OdometrySample {
+  TimeNs stamp_ns = 0;                                   // robot clock, when the state was sampled
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();         // [m] position, world (ENU, z up)
+  Eigen::Vector3d v_W = Eigen::Vector3d::Zero();         // [m/s] velocity, world
+  Eigen::Quaterniond q_W_B = Eigen::Quaterniond::Identity();  // body -> world
+  Eigen::Vector3d w_B = Eigen::Vector3d::Zero();         // [rad/s] body rates, body frame
+};
+
+/// One sample of the reference trajectory.
+struct ReferenceSample {
+  TimeNs t_ns = 0;                                       // absolute robot time of this sample
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();         // [m]
+  Eigen::Vector3d v_W = Eigen::Vector3d::Zero();         // [m/s]
+  Eigen::Vector3d a_W = Eigen::Vector3d::Zero();         // [m/s^2]
+  double yaw_rad = 0.0;                                  // [rad] heading about world z
+  double yaw_rate_rad_s = 0.0;                           // [rad/s]
+};
+
+/// A reference preview: evenly spaced samples starting at samples.front().t_ns.
+struct ReferencePreview {
+  TimeNs stamp_ns = 0;                                   // robot time of samples[0]
+  double dt_s = 0.01;                                    // [s] spacing
+  std::vector<ReferenceSample> samples;
+};
+
+/// One step of a planned input sequence (mirrors edgefly::msg::PlanInput).
+struct PlanStep {
+  double thrust_mps2 = kGravity_mps2;                    // [m/s^2] mass-normalised thrust
+  double roll_rad = 0.0;                                 // [rad] roll reference, yaw frame
+  double pitch_rad = 0.0;                                // [rad] pitch reference, yaw frame
+  double yaw_rate_rad_s = 0.0;                           // [rad/s]
+};
+
+/// A command that the vehicle's flight controller takes (mirrors mav_msgs/RollPitchYawrateThrust).
+struct AttitudeThrustCommand {
+  TimeNs stamp_ns = 0;                                   // robot time the command is for
+  double roll_rad = 0.0;
+  double pitch_rad = 0.0;
+  double yaw_rate_rad_s = 0.0;
+  double thrust_n = 0.0;                                 // [N] collective thrust along body z
+};
+
+/// Roll / pitch / yaw (ZYX Euler) of a body->world quaternion.
+inline Eigen::Vector3d euler_zyx_rad(const Eigen::Quaterniond& q_W_B) {
+  const Eigen::Matrix3d R = q_W_B.normalized().toRotationMatrix();
+  const double roll = std::atan2(R(2, 1), R(2, 2));
+  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  const double yaw = std::atan2(R(1, 0), R(0, 0));
+  return {roll, pitch, yaw};
+}
+
+/// Wraps an angle to (-pi, pi].
+inline double wrap_pi(double a_rad) {
+  constexpr double kPi = 3.14159265358979323846;
+  a_rad = std::fmod(a_rad + kPi, 2.0 * kPi);
+  if (a_rad <= 0.0) a_rad += 2.0 * kPi;
+  return a_rad - kPi;
+}
+
+}  // namespace edgefly

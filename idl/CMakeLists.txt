@@ -1,0 +1,57 @@
+# Generates the message library from the IDL files at build time (fastddsgen 2.3; nothing generated
+# is committed). ROS 2 packages get -typeros2 so their registered names are pkg::msg::dds_::Name_.
+# fastddsgen is run once per package folder; it also re-emits the files a package #includes, which
+# are ignored (only each package's own sources are compiled).
+set(EDGEFLY_IDL_PACKAGES
+  builtin_interfaces Time Duration
+  std_msgs Header
+  geometry_msgs Vector3 Point Quaternion Pose PoseStamped PoseWithCovariance Twist TwistWithCovariance Transform
+  nav_msgs Odometry
+  trajectory_msgs MultiDOFJointTrajectoryPoint MultiDOFJointTrajectory
+  mav_msgs RollPitchYawrateThrust
+  edgefly PlanInput MpcCommand MpcDiagnostics RelayStatus LoopTiming)
+set(ros_packages builtin_interfaces std_msgs geometry_msgs nav_msgs trajectory_msgs mav_msgs)
+set(all_packages ${ros_packages} edgefly)
+
+set(gen_root ${CMAKE_CURRENT_BINARY_DIR}/gen)
+file(GLOB_RECURSE all_idl CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.idl)
+
+set(msg_sources "")
+set(pkg "")
+foreach(item IN LISTS EDGEFLY_IDL_PACKAGES)
+  if(item IN_LIST all_packages)
+    set(pkg ${item})
+    continue()
+  endif()
+  list(APPEND idl_of_${pkg} ${CMAKE_CURRENT_SOURCE_DIR}/${pkg}/msg/${item}.idl)
+  foreach(suffix .cxx .h PubSubTypes.cxx PubSubTypes.h)
+    list(APPEND out_of_${pkg} ${gen_root}/${pkg}/msg/${item}${suffix})
+  endforeach()
+  list(APPEND msg_sources ${gen_root}/${pkg}/msg/${item}.cxx ${gen_root}/${pkg}/msg/${item}PubSubTypes.cxx)
+endforeach()
+
+foreach(pkg IN LISTS all_packages)
+  if(pkg IN_LIST ros_packages)
+    set(flags -typeros2)
+  else()
+    set(flags "")
+  endif()
+  add_custom_command(
+    OUTPUT ${out_of_${pkg}}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_root}/${pkg}/msg
+    COMMAND ${FASTDDSGEN} -cs -replace ${flags} -I ${CMAKE_CURRENT_SOURCE_DIR}
+            -d ${gen_root}/${pkg}/msg ${idl_of_${pkg}}
+    DEPENDS ${all_idl}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+    COMMENT "fastddsgen: ${pkg}"
+    VERBATIM)
+endforeach()
+
+add_library(edgefly_msgs SHARED ${msg_sources})
+add_library(edgefly::msgs ALIAS edgefly_msgs)
+target_include_directories(edgefly_msgs PUBLIC $<BUILD_INTERFACE:${gen_root}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/edgefly_msgs>)
+target_link_libraries(edgefly_msgs PUBLIC fastrtps fastcdr)
+# Generated code is not ours to lint.
+target_compile_options(edgefly_msgs PRIVATE -w)
+install(TARGETS edgefly_msgs LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
