@@ -1,1 +1,8 @@
-# tests
+# ctest labels: unit (core libraries, no DDS), integration (processes over real DDS on loopback),
+# system (network namespaces, docker compose, helm render).
+include(GoogleTest)
+foreach(dir IN ITEMS unit integration system)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
