@@ -1,0 +1,232 @@
+// The only place edgefly touches the Fast DDS API: a participant factory and typed writer/reader
+// helpers with the QoS a control loop needs. Components use these and never include Fast DDS
+// headers themselves, so a move to Fast DDS 3.x stays inside this file and dds.cpp.
+#pragma once
+
+#include "edgefly/common/params.hpp"
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+
+namespace edgefly::dds {
+
+/// How a participant finds its peers and which transports it uses (config keys under "dds.").
+struct ParticipantOptions {
+  int domain_id = 0;                  // DDS domain; ROS_DOMAIN_ID is the usual source
+  std::string transport = "default";  // default (XML profile or SHM+UDPv4), shm+udp, udp
+  std::string discovery = "auto";     // auto (servers if given, else simple), simple, client, super_client
+  std::string discovery_servers;      // "host:port;host:port" — position = server id; else ROS_DISCOVERY_SERVER
+  std::string security_dir;           // folder with DDS Security material ("" = security off)
+  std::string security_role;          // identity in security_dir (defaults to the component's role)
+
+  void bind(params::Table& table);
+};
+
+/// Topic name for a vehicle namespace, ROS 2 style: topic("uav1", "odometry") == "rt/uav1/odometry".
+std::string topic_name(const std::string& ns, const std::string& name);
+
+class Participant {
+ public:
+  Participant(const ParticipantOptions& options, const std::string& name);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  eprosima::fastdds::dds::DomainParticipant* get() const { return participant_; }
+  eprosima::fastdds::dds::Publisher* publisher() const { return publisher_; }
+  eprosima::fastdds::dds::Subscriber* subscriber() const { return subscriber_; }
+
+  /// Registers PubSubType once and returns the topic (created once per name).
+  template <class PubSubType>
+  eprosima::fastdds::dds::Topic* topic(const std::string& name) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (auto it = topics_.find(name); it != topics_.end()) return it->second;
+    eprosima::fastdds::dds::TypeSupport type(new PubSubType());
+    const std::string type_name = type.get_type_name();
+    if (!participant_->find_type(type_name).empty() || type.register_type(participant_) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      auto* t = participant_->create_topic(name, type_name, eprosima::fastdds::dds::TOPIC_QOS_DEFAULT);
+      if (!t) throw std::runtime_error("DDS: cannot create topic " + name + " of type " + type_name);
+      topics_[name] = t;
+      return t;
+    }
+    throw std::runtime_error("DDS: cannot register type " + type_name);
+  }
+
+  const std::string& name() const { return name_; }
+
+ private:
+  std::string name_;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+  std::mutex mutex_;
+};
+
+/// The QoS a control loop needs. Defaults: best-effort, keep-last-1, volatile — newest sample wins.
+struct Qos {
+  bool reliable = false;
+  int depth = 1;                      // keep-last depth
+  bool transient_local = false;       // late joiners get the last sample (status topics)
+  double deadline_s = 0.0;            // 0 = none; reader/writer deadline period
+  double liveliness_lease_s = 0.0;    // 0 = automatic (default); > 0 = MANUAL_BY_TOPIC with this lease
+  bool exclusive_ownership = false;   // EXCLUSIVE ownership (hot standby)
+  int ownership_strength = 0;         // writer only
+
+  static Qos state() { return {}; }
+  static Qos command() { Qos q; q.reliable = true; return q; }
+  static Qos status() { Qos q; q.reliable = true; q.transient_local = true; return q; }
+  static Qos stream(int depth) { Qos q; q.reliable = true; q.depth = depth; return q; }
+};
+
+eprosima::fastdds::dds::DataWriterQos writer_qos(const Qos& q);
+eprosima::fastdds::dds::DataReaderQos reader_qos(const Qos& q);
+
+/// Counts matched peers and lets a caller wait for them (used by writers and readers alike).
+class MatchTracker {
+ public:
+  void update(int current_count);
+  int matched() const { return matched_.load(); }
+  /// Waits until at least n peers are matched; false on timeout.
+  bool wait_for(int n, std::chrono::milliseconds timeout) const;
+
+ private:
+  std::atomic<int> matched_{0};
+  mutable std::mutex mutex_;
+  mutable std::condition_variable cv_;
+};
+
+template <class Msg, class PubSubType>
+class Writer : private eprosima::fastdds::dds::DataWriterListener {
+ public:
+  Writer(Participant& participant, const std::string& topic, const Qos& qos = Qos::state()) : topic_(topic) {
+    writer_ = participant.publisher()->create_datawriter(participant.topic<PubSubType>(topic), writer_qos(qos), this);
+    if (!writer_)
+      throw std::runtime_error("DDS: cannot create a writer on " + topic +
+                               " (with security on: do the permissions of this role allow publishing it?)");
+    participant_ = &participant;
+  }
+  ~Writer() override {
+    if (writer_) participant_->publisher()->delete_datawriter(writer_);
+  }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  bool write(const Msg& msg) { return writer_->write(const_cast<Msg*>(&msg)); }
+  /// MANUAL_BY_TOPIC liveliness: a write also asserts; call this when there is nothing to write.
+  void assert_liveliness() { writer_->assert_liveliness(); }
+  int matched() const { return match_.matched(); }
+  bool wait_for_matched(int n, std::chrono::milliseconds timeout) const { return match_.wait_for(n, timeout); }
+  const std::string& topic() const { return topic_; }
+
+ private:
+  void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
+                              const eprosima::fastdds::dds::PublicationMatchedStatus& s) override {
+    match_.update(s.current_count);
+  }
+
+  std::string topic_;
+  Participant* participant_ = nullptr;
+  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+  MatchTracker match_;
+};
+
+/// Metadata of a received sample.
+struct SampleMeta {
+  std::int64_t source_stamp_ns = 0;   // the writer's source timestamp (its clock)
+  std::uint64_t writer_id = 0;        // hash of the writer's GUID (tells replicas apart)
+  std::int32_t ownership_strength = 0;
+};
+
+/// Events other than data (deadline missed, liveliness lost/regained, match changes).
+struct ReaderEvents {
+  std::function<void()> on_deadline_missed;
+  std::function<void(int alive, int not_alive)> on_liveliness_changed;
+};
+
+/// Calls on_data from the DDS listener thread for every valid sample taken.
+template <class Msg, class PubSubType>
+class Reader : private eprosima::fastdds::dds::DataReaderListener {
+ public:
+  using Callback = std::function<void(const Msg&, const SampleMeta&)>;
+
+  Reader(Participant& participant, const std::string& topic, const Qos& qos, Callback on_data,
+         ReaderEvents events = {})
+      : topic_(topic), on_data_(std::move(on_data)), events_(std::move(events)), participant_(&participant) {
+    reader_ = participant.subscriber()->create_datareader(participant.topic<PubSubType>(topic), reader_qos(qos), this);
+    if (!reader_)
+      throw std::runtime_error("DDS: cannot create a reader on " + topic +
+                               " (with security on: do the permissions of this role allow subscribing to it?)");
+  }
+  ~Reader() override {
+    if (reader_) {
+      reader_->set_listener(nullptr);
+      participant_->subscriber()->delete_datareader(reader_);
+    }
+  }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  int matched() const { return match_.matched(); }
+  bool wait_for_matched(int n, std::chrono::milliseconds timeout) const { return match_.wait_for(n, timeout); }
+  std::uint64_t received() const { return received_.load(); }
+  const std::string& topic() const { return topic_; }
+
+ private:
+  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
+    eprosima::fastdds::dds::SampleInfo info;
+    while (reader->take_next_sample(&msg_, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      SampleMeta meta;
+      meta.source_stamp_ns = static_cast<std::int64_t>(info.source_timestamp.seconds()) * 1000000000LL +
+                             static_cast<std::int64_t>(info.source_timestamp.nanosec());
+      std::uint64_t h = 1469598103934665603ULL;  // FNV-1a over the writer's 16-byte GUID
+      for (std::size_t i = 0; i < 16; ++i) h = (h ^ info.publication_handle.value[i]) * 1099511628211ULL;
+      meta.writer_id = h;
+      received_.fetch_add(1);
+      if (on_data_) on_data_(msg_, meta);
+    }
+  }
+  void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
+    match_.update(s.current_count);
+  }
+  void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader*,
+                                    const eprosima::fastdds::dds::RequestedDeadlineMissedStatus&) override {
+    if (events_.on_deadline_missed) events_.on_deadline_missed();
+  }
+  void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
+                             const eprosima::fastdds::dds::LivelinessChangedStatus& s) override {
+    if (events_.on_liveliness_changed) events_.on_liveliness_changed(s.alive_count, s.not_alive_count);
+  }
+
+  std::string topic_;
+  Callback on_data_;
+  ReaderEvents events_;
+  Participant* participant_;
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  Msg msg_;  // reused: the listener thread takes into it, so no allocation per sample for fixed types
+  MatchTracker match_;
+  std::atomic<std::uint64_t> received_{0};
+};
+
+}  // namespace edgefly::dds

@@ -1,0 +1,177 @@
+// Participant factory and QoS mapping (see dds.hpp).
+#include "edgefly/common/dds.hpp"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+namespace edgefly::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastdds::rtps;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+void ParticipantOptions::bind(params::Table& t) {
+  t.add("dds.domain_id", &domain_id, "DDS domain id (like ROS_DOMAIN_ID)", 0, 232);
+  t.add("dds.transport", &transport,
+        "transports: default (XML profile from FASTRTPS_DEFAULT_PROFILES_FILE, else shared memory + UDPv4), "
+        "shm+udp, udp (UDPv4 only, e.g. across containers without ipc: host)",
+        {"default", "shm+udp", "udp"});
+  t.add("dds.discovery", &discovery,
+        "discovery: auto (client of discovery_servers or ROS_DISCOVERY_SERVER if set, else simple multicast), "
+        "simple, client, super_client",
+        {"auto", "simple", "client", "super_client"});
+  t.add("dds.discovery_servers", &discovery_servers,
+        "Fast DDS discovery servers 'host:port;host:port' (position = server id, as ROS_DISCOVERY_SERVER)");
+  t.add("dds.security_dir", &security_dir, "folder with DDS Security material; empty = security off");
+  t.add("dds.security_role", &security_role, "identity (certificate) to use from security_dir; empty = component role");
+  t.rule([this]() -> std::optional<std::string> {
+    if ((discovery == "client" || discovery == "super_client") && discovery_servers.empty() &&
+        std::getenv("ROS_DISCOVERY_SERVER") == nullptr)
+      return "dds.discovery: '" + discovery +
+             "' needs dds.discovery_servers or ROS_DISCOVERY_SERVER (e.g. 127.0.0.1:11811)";
+    return std::nullopt;
+  });
+}
+
+std::string topic_name(const std::string& ns, const std::string& name) {
+  return ns.empty() ? "rt/" + name : "rt/" + ns + "/" + name;
+}
+
+namespace {
+
+void apply_transport(const ParticipantOptions& o, fdds::DomainParticipantQos& qos) {
+  if (o.transport == "default") return;
+  qos.transport().use_builtin_transports = false;
+  qos.transport().user_transports.clear();
+  if (o.transport == "shm+udp") qos.transport().user_transports.push_back(std::make_shared<rtps::SharedMemTransportDescriptor>());
+  qos.transport().user_transports.push_back(std::make_shared<rtps::UDPv4TransportDescriptor>());
+}
+
+void apply_discovery(const ParticipantOptions& o, fdds::DomainParticipantQos& qos) {
+  std::string servers = o.discovery_servers;
+  if (servers.empty() && std::getenv("ROS_DISCOVERY_SERVER")) servers = std::getenv("ROS_DISCOVERY_SERVER");
+  auto& dc = qos.wire_protocol().builtin.discovery_config;
+  if (o.discovery == "simple" || (o.discovery == "auto" && servers.empty())) {
+    dc.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::SIMPLE;
+    return;
+  }
+  rtps::RemoteServerList_t list;
+  if (!rtps::load_environment_server_info(servers, list))
+    throw params::ConfigError("dds.discovery_servers: cannot parse '" + servers +
+                              "' (expected host:port;host:port, e.g. 127.0.0.1:11811)");
+  dc.discoveryProtocol = o.discovery == "client" ? eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT
+                                                 : eprosima::fastrtps::rtps::DiscoveryProtocol_t::SUPER_CLIENT;
+  dc.m_DiscoveryServers = list;
+}
+
+void apply_security(const ParticipantOptions& o, const std::string& role, fdds::DomainParticipantQos& qos) {
+  if (o.security_dir.empty()) return;
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::absolute(o.security_dir);
+  const std::string who = o.security_role.empty() ? role : o.security_role;
+  const auto uri = [&](const fs::path& p) {
+    if (!fs::exists(p))
+      throw params::ConfigError("dds.security_dir: missing " + p.string() +
+                                " (create the material with scripts/make-pki " + o.security_dir + ")");
+    return "file://" + p.string();
+  };
+  auto& props = qos.properties().properties();
+  props.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", uri(dir / "ca_cert.pem"));
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(dir / (who + "_cert.pem")));
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", uri(dir / (who + "_key.pem")));
+  props.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", uri(dir / "ca_cert.pem"));
+  props.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", uri(dir / "governance.smime"));
+  props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", uri(dir / (who + "_permissions.smime")));
+  props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
+}  // namespace
+
+Participant::Participant(const ParticipantOptions& options, const std::string& name) : name_(name) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  // A copy of PARTICIPANT_QOS_DEFAULT would ignore the XML profiles: load them, then ask the factory.
+  factory->load_profiles();
+  fdds::DomainParticipantQos qos;
+  factory->get_default_participant_qos(qos);
+  qos.name(name);
+  apply_transport(options, qos);
+  apply_discovery(options, qos);
+  apply_security(options, name, qos);
+  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain_id), qos);
+  if (!participant_) {
+    throw std::runtime_error(
+        "DDS: cannot create participant '" + name + "' in domain " + std::to_string(options.domain_id) +
+        (options.security_dir.empty() ? std::string()
+                                      : " (security on: check certificate validity, the permissions subject "
+                                        "order 'CN=..., O=..., C=...' and file:// URIs; scripts/check-pki)"));
+  }
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (!publisher_ || !subscriber_) throw std::runtime_error("DDS: cannot create publisher/subscriber for " + name);
+}
+
+Participant::~Participant() {
+  if (participant_) {
+    participant_->delete_contained_entities();
+    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  }
+}
+
+namespace {
+eprosima::fastrtps::Duration_t duration(double s) {
+  const auto sec = static_cast<std::int32_t>(s);
+  return {sec, static_cast<std::uint32_t>((s - sec) * 1e9)};
+}
+
+template <class QosT>
+void common_qos(const Qos& q, QosT& out) {
+  out.reliability().kind = q.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  out.durability().kind = q.transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
+  out.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  out.history().depth = q.depth;
+  if (q.deadline_s > 0) out.deadline().period = duration(q.deadline_s);
+  if (q.liveliness_lease_s > 0) {
+    out.liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
+    out.liveliness().lease_duration = duration(q.liveliness_lease_s);
+  }
+  if (q.exclusive_ownership) out.ownership().kind = fdds::EXCLUSIVE_OWNERSHIP_QOS;
+}
+}  // namespace
+
+fdds::DataWriterQos writer_qos(const Qos& q) {
+  fdds::DataWriterQos out = fdds::DATAWRITER_QOS_DEFAULT;
+  common_qos(q, out);
+  if (q.liveliness_lease_s > 0) out.liveliness().announcement_period = duration(q.liveliness_lease_s / 3.0);
+  if (q.exclusive_ownership) out.ownership_strength().value = static_cast<std::uint32_t>(q.ownership_strength);
+  // Samples of a control loop are small; synchronous publishing avoids a thread hop (lower latency).
+  out.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
+  return out;
+}
+
+fdds::DataReaderQos reader_qos(const Qos& q) {
+  fdds::DataReaderQos out = fdds::DATAREADER_QOS_DEFAULT;
+  common_qos(q, out);
+  return out;
+}
+
+void MatchTracker::update(int current_count) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    matched_.store(current_count);
+  }
+  cv_.notify_all();
+}
+
+bool MatchTracker::wait_for(int n, std::chrono::milliseconds timeout) const {
+  std::unique_lock<std::mutex> lock(mutex_);
+  return cv_.wait_for(lock, timeout, [&] { return matched_.load() >= n; });
+}
+
+}  // namespace edgefly::dds

@@ -1,0 +1,14 @@
+# Integration tests: separate processes exchanging data over real Fast DDS on loopback.
+add_library(edgefly_test_support STATIC ${PROJECT_SOURCE_DIR}/test/support/process.cpp)
+target_include_directories(edgefly_test_support PUBLIC ${PROJECT_SOURCE_DIR}/test/support)
+target_link_libraries(edgefly_test_support PRIVATE edgefly_warnings)
+
+add_executable(edgefly-msg-echo msg_echo_main.cpp)
+target_link_libraries(edgefly-msg-echo PRIVATE edgefly::common edgefly_warnings)
+
+add_executable(edgefly_roundtrip_test roundtrip_test.cpp)
+target_link_libraries(edgefly_roundtrip_test PRIVATE edgefly::common edgefly_test_support GTest::gtest_main edgefly_warnings)
+target_include_directories(edgefly_roundtrip_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(edgefly_roundtrip_test PRIVATE EDGEFLY_MSG_ECHO_BIN="$<TARGET_FILE:edgefly-msg-echo>")
+add_dependencies(edgefly_roundtrip_test edgefly-msg-echo)
+gtest_discover_tests(edgefly_roundtrip_test PROPERTIES LABELS integration TIMEOUT 120 DISCOVERY_TIMEOUT 30)
