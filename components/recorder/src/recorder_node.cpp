@@ -1,0 +1,396 @@
+#include "recorder_node.hpp"
+
+#include "edgefly/common/clock.hpp"
+#include "edgefly/common/convert.hpp"
+#include "edgefly/recorder/cpu.hpp"
+#include "edgefly/recorder/stats.hpp"
+
+#include <edgefly/msg/LoopTimingPubSubTypes.h>
+#include <edgefly/msg/MpcCommandPubSubTypes.h>
+#include <edgefly/msg/MpcDiagnosticsPubSubTypes.h>
+#include <edgefly/msg/RelayStatusPubSubTypes.h>
+#include <mav_msgs/msg/RollPitchYawrateThrustPubSubTypes.h>
+#include <nav_msgs/msg/OdometryPubSubTypes.h>
+#include <trajectory_msgs/msg/MultiDOFJointTrajectoryPubSubTypes.h>
+
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <thread>
+
+namespace edgefly::recorder {
+
+void RecorderConfig::bind(params::Table& t) {
+  t.add("output_dir", &output_dir, "run folder to write (created)");
+  t.add("progress_period_s", &progress_period_s, "seconds between progress lines (0 = none)", 0.0, 3600.0);
+  t.add("settle_s", &settle_s, "tracking statistics 'after ramp' start this long after the first reference", 0.0, 3600.0);
+  t.add("cpu.rate_hz", &cpu_rate_hz, "CPU sampling rate", 0.1, 50.0);
+  t.add("cpu.processes", &cpu_processes, "comma-separated process names to sample CPU of (per process)");
+  t.add("cpu.cgroups", &cpu_cgroups, "comma-separated name=cgroup-folder pairs to sample CPU of (containers)");
+  t.add("wait_for_data_s", &wait_for_data_s, "fail if no odometry arrives within this many seconds", 1.0, 3600.0);
+}
+
+namespace {
+
+const char* relay_state_name(int s) {
+  static const char* names[] = {"WAIT", "NOMINAL", "COAST", "FALLBACK", "LAND", "DISARMED"};
+  return (s >= 0 && s < 6) ? names[s] : "UNKNOWN";
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string item; std::getline(ss, item, sep);)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+nlohmann::json to_json(const Stats& s) {
+  return {{"count", s.count}, {"mean", s.mean}, {"median", s.median}, {"p99", s.p99}, {"max", s.max},
+          {"min", s.min}, {"rms", s.rms}};
+}
+
+/// A CSV file written as samples arrive (each line complete, so a killed run still leaves data).
+class Csv {
+ public:
+  Csv(const std::filesystem::path& path, const std::string& header) : out_(path) { out_ << header << "\n"; }
+  template <class... T>
+  void row(const T&... v) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    bool first = true;
+    ((out_ << (first ? "" : ",") << v, first = false), ...);
+    out_ << "\n";
+  }
+  void flush() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    out_.flush();
+  }
+
+ private:
+  std::ofstream out_;
+  std::mutex mutex_;
+};
+
+}  // namespace
+
+struct RecorderNode::Impl {
+  app::Context& ctx;
+  RecorderConfig config;
+  std::filesystem::path dir;
+  TimeNs t0_wall = now_wall_ns();
+
+  std::unique_ptr<Csv> odom_csv, ref_csv, cmd_csv, timing_csv, status_csv, diag_csv, att_csv, cpu_csv;
+
+  std::mutex mutex;
+  std::vector<std::pair<TimeNs, Eigen::Vector3d>> odom;  // stamp, position
+  std::map<TimeNs, Eigen::Vector3d> ref;                 // newest preview value per time
+  TimeNs first_ref_ns = 0;
+  std::vector<double> rtt, ttre, exec, tter, solve;
+  std::vector<TimeNs> timing_arrivals;
+  std::set<std::pair<std::string, std::uint64_t>> commands_seen, timed_commands;
+  std::map<std::string, std::uint64_t> status_counts;
+  std::vector<double> iterations;
+  std::uint64_t solves = 0;
+  std::set<std::string> states_visited;
+  std::vector<std::string> state_sequence;
+  std::set<std::string> controllers;
+  edgefly::msg::RelayStatus last_status;
+  bool have_status = false;
+  std::atomic<std::uint64_t> odom_count{0};
+  double last_err = NAN;
+
+  std::unique_ptr<dds::Reader<nav_msgs::msg::Odometry, nav_msgs::msg::OdometryPubSubType>> odom_reader;
+  std::unique_ptr<dds::Reader<trajectory_msgs::msg::MultiDOFJointTrajectory,
+                              trajectory_msgs::msg::MultiDOFJointTrajectoryPubSubType>> ref_reader;
+  std::unique_ptr<dds::Reader<edgefly::msg::MpcCommand, edgefly::msg::MpcCommandPubSubType>> cmd_reader;
+  std::unique_ptr<dds::Reader<edgefly::msg::LoopTiming, edgefly::msg::LoopTimingPubSubType>> timing_reader;
+  std::unique_ptr<dds::Reader<edgefly::msg::RelayStatus, edgefly::msg::RelayStatusPubSubType>> status_reader;
+  std::unique_ptr<dds::Reader<edgefly::msg::MpcDiagnostics, edgefly::msg::MpcDiagnosticsPubSubType>> diag_reader;
+  std::unique_ptr<dds::Reader<mav_msgs::msg::RollPitchYawrateThrust, mav_msgs::msg::RollPitchYawrateThrustPubSubType>>
+      att_reader;
+
+  // CPU sampling
+  struct CpuSource {
+    std::string name;
+    std::string kind;  // process | cgroup | host
+    std::string cgroup;
+    CpuRate rate;
+    std::vector<double> us, sy;
+  };
+  std::vector<CpuSource> cpu_sources;
+  std::thread cpu_thread;
+  std::atomic<bool> stop{false};
+
+  double rel_s(TimeNs t) const { return ns_to_s(t - t0_wall); }
+
+  Impl(app::Context& c, const RecorderConfig& cfg) : ctx(c), config(cfg), dir(cfg.output_dir) {
+    std::filesystem::create_directories(dir);
+    odom_csv = std::make_unique<Csv>(dir / "odometry.csv", "t_s,stamp_ns,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,roll_rad,pitch_rad,yaw_rad");
+    ref_csv = std::make_unique<Csv>(dir / "reference.csv", "t_s,stamp_ns,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,yaw_rad,points");
+    cmd_csv = std::make_unique<Csv>(dir / "command.csv",
+                                    "t_s,controller,seq,status,iterations,cost,thrust0_mps2,roll0_rad,pitch0_rad,"
+                                    "yaw_rate0_rad_s,plan_steps,delay_comp_s");
+    timing_csv = std::make_unique<Csv>(dir / "loop_timing.csv",
+                                       "t_s,controller,seq,t_ttre_ms,t_exec_ms,t_tter_ms,rtt_ms,solve_ms,clock_offset_ms,offset_exact");
+    status_csv = std::make_unique<Csv>(dir / "relay_status.csv",
+                                       "t_s,state,active_controller,accepted,rejected_stale,rejected_order,"
+                                       "rejected_nonfinite,rejected_range,rejected_coverage,controller_switches,last_command_age_ms");
+    diag_csv = std::make_unique<Csv>(dir / "mpc_diagnostics.csv",
+                                     "t_s,controller,backend,seq,status,iterations,cost,solve_time_us,max_defect,"
+                                     "odom_rejected_nonfinite,odom_rejected_stale,odom_rejected_order,solver_failures");
+    att_csv = std::make_unique<Csv>(dir / "attitude_command.csv", "t_s,roll_rad,pitch_rad,yaw_rate_rad_s,thrust_n");
+    cpu_csv = std::make_unique<Csv>(dir / "cpu.csv", "t_s,source,us_pct,sy_pct");
+
+    for (const auto& name : split(config.cpu_processes, ',')) cpu_sources.push_back({name, "process", "", {}, {}, {}});
+    for (const auto& pair : split(config.cpu_cgroups, ',')) {
+      const auto eq = pair.find('=');
+      if (eq == std::string::npos)
+        throw params::ConfigError("cpu.cgroups: '" + pair + "' is not name=/sys/fs/cgroup/... (e.g. mpc=/sys/fs/cgroup/system.slice/docker-ID.scope)");
+      cpu_sources.push_back({pair.substr(0, eq), "cgroup", pair.substr(eq + 1), {}, {}, {}});
+    }
+    cpu_sources.push_back({"host", "host", "", {}, {}, {}});
+
+    auto& p = ctx.participant();
+    const auto stream = dds::Qos::stream(50);
+    odom_reader = std::make_unique<decltype(odom_reader)::element_type>(
+        p, ctx.topic("odometry"), dds::Qos::state(), [this](const nav_msgs::msg::Odometry& m, const dds::SampleMeta&) {
+          OdometrySample s;
+          if (!convert::from_msg(m, s)) return;
+          const Eigen::Vector3d rpy = euler_zyx_rad(s.q_W_B);
+          odom_csv->row(rel_s(s.stamp_ns), s.stamp_ns, s.p_W.x(), s.p_W.y(), s.p_W.z(), s.v_W.x(), s.v_W.y(), s.v_W.z(),
+                        rpy.x(), rpy.y(), rpy.z());
+          std::lock_guard<std::mutex> lock(mutex);
+          odom.emplace_back(s.stamp_ns, s.p_W);
+          if (!ref.empty()) {
+            auto it = ref.lower_bound(s.stamp_ns);
+            if (it != ref.end()) last_err = (it->second - s.p_W).norm();
+          }
+          odom_count.fetch_add(1);
+        });
+    ref_reader = std::make_unique<decltype(ref_reader)::element_type>(
+        p, ctx.topic("reference"), dds::Qos::state(),
+        [this](const trajectory_msgs::msg::MultiDOFJointTrajectory& m, const dds::SampleMeta&) {
+          ReferencePreview pv;
+          if (!convert::from_msg(m, pv)) return;
+          const auto& s0 = pv.samples.front();
+          ref_csv->row(rel_s(s0.t_ns), s0.t_ns, s0.p_W.x(), s0.p_W.y(), s0.p_W.z(), s0.v_W.x(), s0.v_W.y(), s0.v_W.z(),
+                       s0.yaw_rad, pv.samples.size());
+          std::lock_guard<std::mutex> lock(mutex);
+          if (first_ref_ns == 0) first_ref_ns = s0.t_ns;
+          for (const auto& s : pv.samples) ref[s.t_ns] = s.p_W;
+        });
+    cmd_reader = std::make_unique<decltype(cmd_reader)::element_type>(
+        p, ctx.topic("mpc/command"), stream, [this](const edgefly::msg::MpcCommand& m, const dds::SampleMeta&) {
+          const bool has = !m.plan().empty();
+          cmd_csv->row(rel_s(now_wall_ns()), m.controller_id(), m.seq(), int(m.status()), m.iterations(), m.cost(),
+                       has ? m.plan()[0].thrust_mps2() : NAN, has ? m.plan()[0].roll_rad() : NAN,
+                       has ? m.plan()[0].pitch_rad() : NAN, has ? m.plan()[0].yaw_rate_rad_s() : NAN, m.plan().size(),
+                       m.delay_compensation_s());
+          std::lock_guard<std::mutex> lock(mutex);
+          commands_seen.emplace(m.controller_id(), m.seq());
+          controllers.insert(m.controller_id());
+        });
+    timing_reader = std::make_unique<decltype(timing_reader)::element_type>(
+        p, ctx.topic("relay/loop_timing"), stream, [this](const edgefly::msg::LoopTiming& m, const dds::SampleMeta&) {
+          timing_csv->row(rel_s(convert::from_msg_time(m.header().stamp())), m.controller_id(), m.seq(), m.t_ttre_ms(),
+                          m.t_exec_ms(), m.t_tter_ms(), m.rtt_ms(), m.solve_ms(), m.clock_offset_ms(),
+                          m.offset_exact() ? 1 : 0);
+          std::lock_guard<std::mutex> lock(mutex);
+          const bool complete = std::isfinite(m.t_ttre_ms()) && std::isfinite(m.t_exec_ms()) &&
+                                std::isfinite(m.t_tter_ms()) && std::isfinite(m.rtt_ms());
+          if (complete) timed_commands.emplace(m.controller_id(), m.seq());
+          rtt.push_back(m.rtt_ms());
+          ttre.push_back(m.t_ttre_ms());
+          exec.push_back(m.t_exec_ms());
+          tter.push_back(m.t_tter_ms());
+          solve.push_back(m.solve_ms());
+          timing_arrivals.push_back(convert::from_msg_time(m.header().stamp()));
+        });
+    status_reader = std::make_unique<decltype(status_reader)::element_type>(
+        p, ctx.topic("relay/status"), dds::Qos::status(),
+        [this](const edgefly::msg::RelayStatus& m, const dds::SampleMeta&) {
+          const std::string state = relay_state_name(m.state());
+          status_csv->row(rel_s(convert::from_msg_time(m.header().stamp())), state, m.active_controller(), m.accepted(),
+                          m.rejected_stale(), m.rejected_order(), m.rejected_nonfinite(), m.rejected_range(),
+                          m.rejected_coverage(), m.controller_switches(), m.last_command_age_ms());
+          std::lock_guard<std::mutex> lock(mutex);
+          states_visited.insert(state);
+          if (state_sequence.empty() || state_sequence.back() != state) state_sequence.push_back(state);
+          last_status = m;
+          have_status = true;
+        });
+    diag_reader = std::make_unique<decltype(diag_reader)::element_type>(
+        p, ctx.topic("mpc/diagnostics"), stream, [this](const edgefly::msg::MpcDiagnostics& m, const dds::SampleMeta&) {
+          diag_csv->row(rel_s(convert::from_msg_time(m.header().stamp())), m.controller_id(), m.backend(), m.seq(),
+                        int(m.status()), m.iterations(), m.cost(), m.solve_time_us(), m.max_defect(),
+                        m.odom_rejected_nonfinite(), m.odom_rejected_stale(), m.odom_rejected_order(),
+                        m.solver_failures());
+          std::lock_guard<std::mutex> lock(mutex);
+          static const char* names[] = {"OK", "MAX_ITERATIONS", "SAFE_PLAN"};
+          status_counts[m.status() < 3 ? names[m.status()] : "UNKNOWN"]++;
+          iterations.push_back(m.iterations());
+          ++solves;
+        });
+    att_reader = std::make_unique<decltype(att_reader)::element_type>(
+        p, ctx.topic("command/roll_pitch_yawrate_thrust"), dds::Qos::state(),
+        [this](const mav_msgs::msg::RollPitchYawrateThrust& m, const dds::SampleMeta&) {
+          att_csv->row(rel_s(convert::from_msg_time(m.header().stamp())), m.roll(), m.pitch(), m.yaw_rate(),
+                       m.thrust().z());
+        });
+
+    cpu_thread = std::thread([this] { sample_cpu(); });
+  }
+
+  void sample_cpu() {
+    const auto period = std::chrono::duration<double>(1.0 / config.cpu_rate_hz);
+    while (!stop.load()) {
+      const double wall = ns_to_s(now_mono_ns());
+      for (auto& src : cpu_sources) {
+        std::optional<CpuTimes> t;
+        if (src.kind == "process") {
+          CpuTimes sum;
+          const auto pids = find_pids_by_name(src.name);
+          for (int pid : pids)
+            if (auto pt = read_process_cpu(pid)) {
+              sum.user_s += pt->user_s;
+              sum.system_s += pt->system_s;
+            }
+          if (!pids.empty()) t = sum;
+        } else if (src.kind == "cgroup") {
+          t = read_cgroup_cpu(src.cgroup);
+        } else {
+          t = read_host_cpu();
+        }
+        if (!t) continue;
+        if (auto r = src.rate.update(*t, wall)) {
+          // A restarted process resets its counters: drop negative intervals.
+          if (r->first < 0 || r->second < 0) continue;
+          src.us.push_back(r->first);
+          src.sy.push_back(r->second);
+          cpu_csv->row(rel_s(now_wall_ns()), src.name, r->first, r->second);
+        }
+      }
+      std::this_thread::sleep_for(period);
+    }
+  }
+
+  void progress() {
+    std::lock_guard<std::mutex> lock(mutex);
+    const double dur = ctx.options().duration_s;
+    const double med_rtt = rtt.empty() ? NAN : percentile(std::vector<double>(rtt.end() - std::min<std::size_t>(rtt.size(), 100), rtt.end()), 0.5);
+    ctx.log().info("[{:6.1f}/{:s} s] RTT {:5.2f} ms | error {:5.3f} m | relay {:8s} | commands {:6d} | odometry {:6d}",
+                   ctx.elapsed_s(), dur > 0 ? fmt::format("{:.0f}", dur) : std::string("inf"), med_rtt, last_err,
+                   have_status ? relay_state_name(last_status.state()) : "-", commands_seen.size(), odom_count.load());
+  }
+
+  nlohmann::json summary() {
+    std::lock_guard<std::mutex> lock(mutex);
+    nlohmann::json j;
+    j["namespace"] = ctx.ns();
+    j["duration_s"] = ctx.elapsed_s();
+    // Tracking: reference at each odometry stamp (nearest preview grid point at or after it).
+    std::vector<double> err, err_settled;
+    std::ofstream track(dir / "tracking.csv");
+    track << "t_s,x_m,y_m,z_m,x_ref_m,y_ref_m,z_ref_m,error_m\n";
+    for (const auto& [t, p] : odom) {
+      auto it = ref.lower_bound(t);
+      if (it == ref.end() || it->first - t > 20'000'000) continue;  // no reference within 20 ms
+      const double e = (it->second - p).norm();
+      err.push_back(e);
+      if (first_ref_ns && ns_to_s(t - first_ref_ns) >= config.settle_s) err_settled.push_back(e);
+      track << rel_s(t) << "," << p.x() << "," << p.y() << "," << p.z() << "," << it->second.x() << ","
+            << it->second.y() << "," << it->second.z() << "," << e << "\n";
+    }
+    const Stats es = summarize(err), ess = summarize(err_settled);
+    j["tracking"] = {{"samples", es.count}, {"rms_error_m", es.rms}, {"max_error_m", es.max},
+                     {"rms_error_after_ramp_m", ess.rms}, {"max_error_after_ramp_m", ess.max},
+                     {"settle_s", config.settle_s}};
+    double max_gap_ms = 0.0;
+    for (std::size_t i = 1; i < timing_arrivals.size(); ++i)
+      max_gap_ms = std::max(max_gap_ms, ns_to_s(timing_arrivals[i] - timing_arrivals[i - 1]) * 1e3);
+    std::size_t complete = 0;
+    for (const auto& c : commands_seen) complete += timed_commands.count(c);
+    j["timing"] = {{"rtt_ms", to_json(summarize(rtt))}, {"t_ttre_ms", to_json(summarize(ttre))},
+                   {"t_exec_ms", to_json(summarize(exec))}, {"t_tter_ms", to_json(summarize(tter))},
+                   {"solve_ms", to_json(summarize(solve))},
+                   {"commands_seen", commands_seen.size()}, {"commands_timed", complete},
+                   {"complete_chain_fraction",
+                    commands_seen.empty() ? 0.0 : static_cast<double>(complete) / static_cast<double>(commands_seen.size())}};
+    nlohmann::json relay;
+    relay["states_visited"] = std::vector<std::string>(states_visited.begin(), states_visited.end());
+    relay["state_sequence"] = state_sequence;
+    relay["final_state"] = have_status ? relay_state_name(last_status.state()) : "NONE";
+    relay["accepted"] = have_status ? last_status.accepted() : 0;
+    relay["rejected"] = {{"stale", have_status ? last_status.rejected_stale() : 0},
+                         {"order", have_status ? last_status.rejected_order() : 0},
+                         {"nonfinite", have_status ? last_status.rejected_nonfinite() : 0},
+                         {"range", have_status ? last_status.rejected_range() : 0},
+                         {"coverage", have_status ? last_status.rejected_coverage() : 0}};
+    relay["controller_switches"] = have_status ? last_status.controller_switches() : 0;
+    relay["active_controllers"] = std::vector<std::string>(controllers.begin(), controllers.end());
+    relay["max_command_gap_ms"] = max_gap_ms;
+    j["relay"] = relay;
+    double it_mean = 0.0;
+    for (double v : iterations) it_mean += v / static_cast<double>(iterations.size());
+    j["mpc"] = {{"solves", solves}, {"iterations_mean", it_mean}, {"status_counts", status_counts}};
+    nlohmann::json cpu = nlohmann::json::object();
+    for (const auto& src : cpu_sources) {
+      const Stats us = summarize(src.us), sy = summarize(src.sy);
+      cpu[src.kind == "host" ? "host" : src.name] = {{"kind", src.kind}, {"samples", us.count}, {"us_pct", us.mean},
+                                                      {"sy_pct", sy.mean}, {"total_pct", us.mean + sy.mean},
+                                                      {"total_p99_pct", percentile([&] {
+                                                         std::vector<double> t;
+                                                         for (std::size_t i = 0; i < src.us.size(); ++i) t.push_back(src.us[i] + src.sy[i]);
+                                                         return t;
+                                                       }(), 0.99)}};
+    }
+    j["cpu"] = cpu;
+    j["cpu"]["cores"] = std::thread::hardware_concurrency();
+    return j;
+  }
+};
+
+RecorderNode::RecorderNode(app::Context& ctx, const RecorderConfig& config)
+    : impl_(std::make_unique<Impl>(ctx, config)) {}
+
+RecorderNode::~RecorderNode() {
+  impl_->stop.store(true);
+  if (impl_->cpu_thread.joinable()) impl_->cpu_thread.join();
+}
+
+void RecorderNode::run() {
+  auto& ctx = impl_->ctx;
+  ctx.log().info("recording {} into {} (waiting for {} ...)", ctx.ns(), impl_->dir.string(), ctx.topic("odometry"));
+  const auto period = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(impl_->config.progress_period_s > 0 ? impl_->config.progress_period_s : 1.0));
+  bool warned = false;
+  while (!ctx.sleep_or_shutdown(period)) {
+    if (impl_->odom_count.load() == 0 && ctx.elapsed_s() > impl_->config.wait_for_data_s) {
+      throw std::runtime_error("no odometry on " + ctx.topic("odometry") + " within " +
+                               std::to_string(impl_->config.wait_for_data_s) +
+                               " s (is the state publisher running, same domain id and discovery?)");
+    }
+    if (impl_->odom_count.load() == 0 && !warned && ctx.elapsed_s() > 5.0) {
+      ctx.log().info("waiting for {} ...", ctx.topic("odometry"));
+      warned = true;
+    }
+    if (impl_->config.progress_period_s > 0) impl_->progress();
+  }
+  impl_->stop.store(true);
+  if (impl_->cpu_thread.joinable()) impl_->cpu_thread.join();
+  const auto j = impl_->summary();
+  std::ofstream(impl_->dir / "summary.json") << j.dump(2) << "\n";
+  for (auto* c : {impl_->odom_csv.get(), impl_->cmd_csv.get(), impl_->timing_csv.get(), impl_->status_csv.get(),
+                  impl_->diag_csv.get(), impl_->att_csv.get(), impl_->cpu_csv.get(), impl_->ref_csv.get()})
+    c->flush();
+  ctx.log().info("wrote {}/summary.json: RTT median {:.2f} ms, RMS error after ramp {:.3f} m, relay {}",
+                 impl_->dir.string(), j["timing"]["rtt_ms"]["median"].get<double>(),
+                 j["tracking"]["rms_error_after_ramp_m"].get<double>(), j["relay"]["final_state"].get<std::string>());
+}
+
+}  // namespace edgefly::recorder

@@ -1,0 +1,39 @@
+// edgefly-recorder: subscribes every topic of one vehicle and writes a run folder — a CSV per
+// stream, CPU usage over time, and summary.json with the paper's timing chain and tracking error.
+#pragma once
+
+#include "edgefly/common/app.hpp"
+#include "edgefly/common/types.hpp"
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace edgefly::recorder {
+
+struct RecorderConfig {
+  std::string output_dir = "runs/latest";
+  double progress_period_s = 1.0;      // terminal progress line period
+  double settle_s = 6.0;               // error statistics "after ramp" skip this long after the first reference
+  double cpu_rate_hz = 2.0;            // CPU sampling rate
+  std::string cpu_processes = "edgefly-mpc";  // comma-separated process names (comm) to sample
+  std::string cpu_cgroups;             // comma-separated name=/sys/fs/cgroup/... folders to sample
+  double wait_for_data_s = 30.0;       // give up (exit 1) if no odometry arrives within this
+  void bind(params::Table& t);
+};
+
+class RecorderNode {
+ public:
+  RecorderNode(app::Context& ctx, const RecorderConfig& config);
+  ~RecorderNode();
+  /// Blocks until shutdown, printing progress; then writes summary.json.
+  void run();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace edgefly::recorder
