@@ -83,6 +83,12 @@ void Context::request_shutdown() {
   g_cv.notify_all();
 }
 
+std::string Context::resolve_path(const std::string& path) const {
+  if (path.empty() || path.front() == '/' || options_.config_path.empty()) return path;
+  const auto slash = options_.config_path.rfind('/');
+  return slash == std::string::npos ? path : options_.config_path.substr(0, slash + 1) + path;
+}
+
 double Context::elapsed_s() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
@@ -155,6 +161,7 @@ int run(int argc, char** argv, const Identity& id, const DeclareFn& declare, con
     return 0;
   }
 
+  common.config_path = config_path;
   start_signal_watcher();
   try {
     Context ctx(id, common);

@@ -42,6 +42,7 @@ struct CommonOptions {
   std::string metrics_bind = "127.0.0.1";
   double duration_s = 0.0;          // 0 = run until a signal
   dds::ParticipantOptions dds;
+  std::string config_path;          // the --config file ("" if none); not a config key
 };
 
 class Context {
@@ -70,6 +71,8 @@ class Context {
   void request_shutdown();
   /// Seconds since start, and the configured duration (0 = unbounded).
   double elapsed_s() const;
+  /// A path from the config, relative to the config file's folder (absolute paths unchanged).
+  std::string resolve_path(const std::string& path) const;
 
  private:
   Identity id_;

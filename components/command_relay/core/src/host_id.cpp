@@ -1,0 +1,26 @@
+// Host id from the kernel's boot id (shared by containers on one host, unlike the hostname).
+#include "edgefly/command_relay/host_id.hpp"
+
+#include <fstream>
+#include <string>
+
+namespace edgefly::relay {
+
+std::uint64_t fnv1a64(std::string_view bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a 64 offset basis
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 0x100000001b3ULL;  // FNV-1a 64 prime
+  }
+  return h;
+}
+
+std::uint64_t local_host_id() {
+  std::ifstream f("/proc/sys/kernel/random/boot_id");
+  std::string id;
+  if (!f || !std::getline(f, id)) return 0;
+  while (!id.empty() && (id.back() == '\n' || id.back() == '\r' || id.back() == ' ')) id.pop_back();
+  return id.empty() ? 0 : fnv1a64(id);
+}
+
+}  // namespace edgefly::relay

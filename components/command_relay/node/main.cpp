@@ -1,0 +1,200 @@
+// edgefly-command-relay: the robot-side end of the loop. Takes the edge MPC's plans, validates them
+// (stale, out of order, non-finite, out of range, not covering now), plays the buffered plan at the
+// robot's current time, runs the failsafe (NOMINAL -> COAST -> FALLBACK -> LAND), and publishes
+// mav_msgs/RollPitchYawrateThrust to the vehicle, the relay status and the paper's timing chain.
+#include "edgefly/command_relay/relay.hpp"
+#include "edgefly/common/app.hpp"
+#include "edgefly/common/clock.hpp"
+#include "edgefly/common/convert.hpp"
+
+#include <edgefly/msg/LoopTimingPubSubTypes.h>
+#include <edgefly/msg/MpcCommandPubSubTypes.h>
+#include <edgefly/msg/RelayStatusPubSubTypes.h>
+#include <mav_msgs/msg/RollPitchYawrateThrustPubSubTypes.h>
+#include <nav_msgs/msg/OdometryPubSubTypes.h>
+#include <trajectory_msgs/msg/MultiDOFJointTrajectoryPubSubTypes.h>
+
+#include <array>
+#include <mutex>
+
+namespace edgefly::relay {
+namespace {
+
+struct Config {
+  Params relay;
+  double rate_hz = 100.0;           // output rate to the vehicle
+  double status_rate_hz = 20.0;     // relay/status publish rate
+  bool exclusive_ownership = false; // hot standby: read the command topic with EXCLUSIVE ownership
+  double command_deadline_s = 0.02; // DEADLINE on the command reader with exclusive ownership (failover)
+  void bind(params::Table& t) {
+    relay::bind(t, relay);
+    t.add("rate_hz", &rate_hz, "attitude-thrust output rate to the vehicle", 10.0, 1000.0);
+    t.add("status_rate_hz", &status_rate_hz, "relay/status publish rate", 0.5, 200.0);
+    t.add("exclusive_ownership", &exclusive_ownership,
+          "hot standby: EXCLUSIVE ownership on the command topic (the strongest live MPC replica is played)");
+    t.add("command_deadline_s", &command_deadline_s,
+          "with exclusive ownership: DEADLINE of the command reader; a silent replica loses ownership after it", 0.005, 1.0);
+  }
+};
+
+MpcCommand from_idl(const edgefly::msg::MpcCommand& m) {
+  MpcCommand c;
+  c.controller_id = m.controller_id();
+  c.seq = m.seq();
+  c.edge_host_id = m.edge_host_id();
+  c.odom_stamp_ns = convert::from_msg_time(m.odom_stamp());
+  c.odom_receive_ns = convert::from_msg_time(m.odom_receive_stamp());
+  c.solve_start_ns = convert::from_msg_time(m.solve_start_stamp());
+  c.solve_end_ns = convert::from_msg_time(m.solve_end_stamp());
+  c.send_ns = convert::from_msg_time(m.send_stamp());
+  c.plan_start_ns = convert::from_msg_time(m.plan_start_stamp());
+  c.dt_s = m.dt_s();
+  c.delay_compensation_s = m.delay_compensation_s();
+  c.plan.resize(m.plan().size());
+  for (std::size_t k = 0; k < m.plan().size(); ++k) {
+    const auto& in = m.plan()[k];
+    c.plan[k] = {in.thrust_mps2(), in.roll_rad(), in.pitch_rad(), in.yaw_rate_rad_s()};
+  }
+  c.status = m.status();
+  c.iterations = m.iterations();
+  c.cost = m.cost();
+  return c;
+}
+
+void run(app::Context& ctx, const Config& config) {
+  Relay relay(config.relay, host_id());
+  std::mutex mutex;
+  auto& met = ctx.metrics();
+  auto& m_accepted = met.counter("edgefly_relay_commands_accepted_total", "commands accepted");
+  std::array<metrics::Counter*, kRejectReasons> m_rejected{};
+  for (int r = 0; r < kRejectReasons; ++r)
+    m_rejected[static_cast<std::size_t>(r)] =
+        &met.counter("edgefly_relay_commands_rejected_total", "commands rejected",
+                     std::string("reason=\"") + to_string(static_cast<RejectReason>(r)) + "\"");
+  auto& m_state = met.gauge("edgefly_relay_state", "0 WAIT 1 NOMINAL 2 COAST 3 FALLBACK 4 LAND 5 DISARMED");
+  auto& m_switches = met.gauge("edgefly_relay_controller_switches", "changes of the active controller (failovers)");
+  auto& m_rtt = met.histogram("edgefly_relay_rtt_ms", "odometry stamp to command arrival, robot clock",
+                              {1, 2, 5, 10, 20, 30, 50, 75, 100, 200});
+  app::RateLimitedLog reject_log{1.0};
+
+  auto& p = ctx.participant();
+  dds::Writer<mav_msgs::msg::RollPitchYawrateThrust, mav_msgs::msg::RollPitchYawrateThrustPubSubType> out_writer(
+      p, ctx.topic("command/roll_pitch_yawrate_thrust"), dds::Qos::state());
+  dds::Writer<edgefly::msg::RelayStatus, edgefly::msg::RelayStatusPubSubType> status_writer(
+      p, ctx.topic("relay/status"), dds::Qos::status());
+  dds::Writer<edgefly::msg::LoopTiming, edgefly::msg::LoopTimingPubSubType> timing_writer(
+      p, ctx.topic("relay/loop_timing"), dds::Qos::stream(50));
+  edgefly::msg::LoopTiming timing_msg;
+
+  dds::Qos cq = dds::Qos::command();
+  if (config.exclusive_ownership) {
+    cq.exclusive_ownership = true;
+    cq.deadline_s = config.command_deadline_s;
+  }
+  dds::Reader<edgefly::msg::MpcCommand, edgefly::msg::MpcCommandPubSubType> cmd_reader(
+      p, ctx.topic("mpc/command"), cq, [&](const edgefly::msg::MpcCommand& m, const dds::SampleMeta&) {
+        const TimeNs now = now_wall_ns();
+        const MpcCommand cmd = from_idl(m);
+        std::lock_guard<std::mutex> lock(mutex);
+        const CommandResult r = relay.on_command(cmd, now);
+        if (r.verdict.accepted()) {
+          m_accepted.inc();
+        } else {
+          m_rejected[static_cast<std::size_t>(*r.verdict.reason)]->inc();
+          reject_log.warn(ctx.log(), "command {}#{} rejected: {} ({})", cmd.controller_id, cmd.seq,
+                          to_string(*r.verdict.reason), r.verdict.detail);
+        }
+        if (r.timing) {
+          const auto& t = *r.timing;
+          m_rtt.observe(t.rtt_ms);
+          timing_msg.header().stamp(convert::to_msg_time(now));
+          timing_msg.controller_id(t.controller_id);
+          timing_msg.seq(t.seq);
+          timing_msg.t_ttre_ms(t.t_ttre_ms);
+          timing_msg.t_exec_ms(t.t_exec_ms);
+          timing_msg.t_tter_ms(t.t_tter_ms);
+          timing_msg.rtt_ms(t.rtt_ms);
+          timing_msg.solve_ms(t.solve_ms);
+          timing_msg.clock_offset_ms(t.clock_offset_ms);
+          timing_msg.offset_exact(t.offset_exact);
+          timing_writer.write(timing_msg);
+        }
+      });
+  dds::Reader<nav_msgs::msg::Odometry, nav_msgs::msg::OdometryPubSubType> odom_reader(
+      p, ctx.topic("odometry"), dds::Qos::state(), [&](const nav_msgs::msg::Odometry& m, const dds::SampleMeta&) {
+        OdometrySample s;
+        const bool ok = convert::from_msg(m, s);
+        std::lock_guard<std::mutex> lock(mutex);
+        if (ok) relay.on_odometry(s, now_wall_ns());
+        else relay.on_odometry(OdometrySample{s.stamp_ns, Eigen::Vector3d::Constant(NAN), s.v_W, s.q_W_B, s.w_B},
+                               now_wall_ns());  // counted as rejected by the relay
+      });
+  dds::Reader<trajectory_msgs::msg::MultiDOFJointTrajectory, trajectory_msgs::msg::MultiDOFJointTrajectoryPubSubType>
+      ref_reader(p, ctx.topic("reference"), dds::Qos::state(),
+                 [&](const trajectory_msgs::msg::MultiDOFJointTrajectory& m, const dds::SampleMeta&) {
+                   ReferencePreview pv;
+                   if (!convert::from_msg(m, pv)) return;
+                   std::lock_guard<std::mutex> lock(mutex);
+                   relay.on_reference_point(pv.samples.front().p_W, pv.samples.front().yaw_rad);
+                 });
+  ctx.serve_http([&] {
+    std::lock_guard<std::mutex> lock(mutex);
+    return metrics::Health{true, to_string(relay.state())};
+  });
+  ctx.log().info("relaying {} -> {} at {} Hz; waiting for {} ...", ctx.topic("mpc/command"),
+                 ctx.topic("command/roll_pitch_yawrate_thrust"), config.rate_hz, ctx.topic("mpc/command"));
+
+  RateLoop loop(config.rate_hz);
+  const int status_every = std::max(1, static_cast<int>(config.rate_hz / config.status_rate_hz));
+  mav_msgs::msg::RollPitchYawrateThrust out;
+  edgefly::msg::RelayStatus status;
+  RelayState last_state = RelayState::kWait;
+  for (long tick = 0; !ctx.shutdown_requested(); ++tick) {
+    loop.wait();
+    const TimeNs now = now_wall_ns();
+    AttitudeThrustCommand cmd;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      cmd = relay.tick(now);
+      if (relay.state() != last_state) {
+        ctx.log().info("state {} -> {}{}", to_string(last_state), to_string(relay.state()),
+                       relay.active_controller_id().empty() ? "" : " (controller " + relay.active_controller_id() + ")");
+        last_state = relay.state();
+      }
+      m_state.set(static_cast<double>(relay.state()));
+      m_switches.set(static_cast<double>(relay.controller_switches()));
+      if (tick % status_every == 0) {
+        const auto& c = relay.counters();
+        status.header().stamp(convert::to_msg_time(now));
+        status.state(static_cast<std::uint8_t>(relay.state()));
+        status.active_controller(relay.active_controller_id());
+        status.state_changes(relay.state_changes());
+        status.controller_switches(relay.controller_switches());
+        status.accepted(c.accepted);
+        status.rejected_stale(c.rejected_by(RejectReason::kStale));
+        status.rejected_order(c.rejected_by(RejectReason::kOrder));
+        status.rejected_nonfinite(c.rejected_by(RejectReason::kNonFinite));
+        status.rejected_range(c.rejected_by(RejectReason::kRange));
+        status.rejected_coverage(c.rejected_by(RejectReason::kCoverage));
+        status.odom_rejected(c.odom_rejected);
+        status.last_command_age_ms(relay.last_command_age_ms());
+        status_writer.write(status);
+      }
+    }
+    convert::to_msg(cmd, out);
+    out_writer.write(out);
+  }
+}
+
+}  // namespace
+}  // namespace edgefly::relay
+
+int main(int argc, char** argv) {
+  edgefly::relay::Config config;
+  return edgefly::app::run(
+      argc, argv,
+      {"edgefly-command-relay", "Robot-side relay: plays the edge MPC's plan on the robot clock, with failsafe",
+       "command_relay"},
+      [&](edgefly::params::Table& t, CLI::App&) { config.bind(t); },
+      [&](edgefly::app::Context& ctx) { edgefly::relay::run(ctx, config); });
+}

@@ -1,0 +1,283 @@
+#include "mpc_node.hpp"
+
+#include "edgefly/common/clock.hpp"
+#include "edgefly/common/convert.hpp"
+
+#include <edgefly/msg/LoopTimingPubSubTypes.h>
+#include <edgefly/msg/MpcCommandPubSubTypes.h>
+#include <edgefly/msg/MpcDiagnosticsPubSubTypes.h>
+#include <nav_msgs/msg/OdometryPubSubTypes.h>
+#include <trajectory_msgs/msg/MultiDOFJointTrajectoryPubSubTypes.h>
+
+#include <cmath>
+#include <condition_variable>
+#include <mutex>
+
+namespace edgefly::mpc {
+
+void NodeConfig::bind(params::Table& t) {
+  mpc::bind(t, mpc);
+  t.add("controller_id", &controller_id, "replica name carried in every command (hot standby: distinct per replica)");
+  t.add("rate_hz", &rate_hz, "maximum solve rate; solves are triggered by odometry arrival", 1.0, 1000.0);
+  t.add("max_odom_age_s", &max_odom_age_s,
+        "odometry older than this on the edge clock is stale and rejected (0 = off; needs synchronised clocks)", 0.0, 10.0);
+  t.add("delay_source", &delay_source,
+        "delay compensation horizon: feedback (the relay's measured RTT), odom_age (one clock), fixed",
+        {"feedback", "odom_age", "fixed"});
+  t.add("fixed_delay_s", &fixed_delay_s, "delay used with delay_source fixed", 0.0, 1.0);
+  t.add("exclusive_ownership", &exclusive_ownership, "hot standby: EXCLUSIVE ownership on the command topic");
+  t.add("ownership_strength", &ownership_strength, "ownership strength; the strongest live replica wins", 0, 1 << 30);
+  t.add("liveliness_lease_s", &liveliness_lease_s, "MANUAL_BY_TOPIC lease of the command writer with exclusive ownership", 0.005, 10.0);
+  t.add("health_timeout_s", &health_timeout_s, "/healthz fails if odometry arrives but no solve happened for this long", 0.05, 60.0);
+}
+
+namespace {
+using OdomReader = dds::Reader<nav_msgs::msg::Odometry, nav_msgs::msg::OdometryPubSubType>;
+using RefReader = dds::Reader<trajectory_msgs::msg::MultiDOFJointTrajectory,
+                              trajectory_msgs::msg::MultiDOFJointTrajectoryPubSubType>;
+using TimingReader = dds::Reader<edgefly::msg::LoopTiming, edgefly::msg::LoopTimingPubSubType>;
+using CommandWriter = dds::Writer<edgefly::msg::MpcCommand, edgefly::msg::MpcCommandPubSubType>;
+using DiagWriter = dds::Writer<edgefly::msg::MpcDiagnostics, edgefly::msg::MpcDiagnosticsPubSubType>;
+}  // namespace
+
+struct MpcNode::Impl {
+  app::Context& ctx;
+  NodeConfig config;
+  Controller controller;
+  const std::uint64_t host = host_id();
+
+  // Inputs, written by DDS listener threads.
+  std::mutex mutex;
+  std::condition_variable cv;
+  OdometrySample odom;          // newest accepted
+  TimeNs odom_receive_ns = 0;   // edge wall clock at receipt
+  bool odom_new = false;
+  TimeNs last_odom_stamp_ns = 0;
+  ReferencePreview ref;
+  bool have_ref = false;
+  double rtt_feedback_s = NAN;  // EWMA of the relay's measured RTT for this controller
+  TimeNs last_input_mono_ns = 0;
+  TimeNs last_solve_mono_ns = 0;
+
+  // Counters (also in diagnostics).
+  std::uint64_t rej_nonfinite = 0, rej_stale = 0, rej_order = 0, ref_rejected = 0, failures = 0, solves = 0;
+  std::uint64_t seq = 0;
+  metrics::Counter& m_solves;
+  metrics::Counter& m_odom_rejected_nonfinite;
+  metrics::Counter& m_odom_rejected_stale;
+  metrics::Counter& m_odom_rejected_order;
+  metrics::Counter& m_ref_rejected;
+  metrics::Counter& m_safe_plans;
+  metrics::Histogram& m_solve_us;
+  metrics::Gauge& m_delay_s;
+  app::RateLimitedLog warn_log{1.0};
+
+  edgefly::msg::MpcCommand cmd_msg;  // reused: plan storage allocated once
+  edgefly::msg::MpcDiagnostics diag_msg;
+  std::unique_ptr<CommandWriter> cmd_writer;
+  std::unique_ptr<DiagWriter> diag_writer;
+  std::unique_ptr<OdomReader> odom_reader;
+  std::unique_ptr<RefReader> ref_reader;
+  std::unique_ptr<TimingReader> timing_reader;
+
+  Impl(app::Context& c, const NodeConfig& cfg)
+      : ctx(c),
+        config(cfg),
+        controller(cfg.mpc),
+        m_solves(c.metrics().counter("edgefly_mpc_solves_total", "solves")),
+        m_odom_rejected_nonfinite(c.metrics().counter("edgefly_mpc_odom_rejected_total", "odometry rejected", "reason=\"nonfinite\"")),
+        m_odom_rejected_stale(c.metrics().counter("edgefly_mpc_odom_rejected_total", "odometry rejected", "reason=\"stale\"")),
+        m_odom_rejected_order(c.metrics().counter("edgefly_mpc_odom_rejected_total", "odometry rejected", "reason=\"order\"")),
+        m_ref_rejected(c.metrics().counter("edgefly_mpc_reference_rejected_total", "reference messages rejected")),
+        m_safe_plans(c.metrics().counter("edgefly_mpc_safe_plans_total", "solves that published the hover safe plan")),
+        m_solve_us(c.metrics().histogram("edgefly_mpc_solve_time_us", "solver wall time",
+                                         {50, 100, 150, 200, 250, 300, 400, 500, 750, 1000, 2000, 5000, 10000})),
+        m_delay_s(c.metrics().gauge("edgefly_mpc_delay_compensation_s", "delay the state was predicted ahead")) {
+    cmd_msg.plan().reserve(static_cast<std::size_t>(kMaxHorizonSteps));
+    cmd_msg.controller_id(config.controller_id);
+    cmd_msg.edge_host_id(host);
+    cmd_msg.header().frame_id("world");
+    diag_msg.controller_id(config.controller_id);
+    diag_msg.backend(config.mpc.solver);
+
+    auto& p = ctx.participant();
+    dds::Qos cq = dds::Qos::command();
+    if (config.exclusive_ownership) {
+      cq.exclusive_ownership = true;
+      cq.ownership_strength = config.ownership_strength;
+      cq.liveliness_lease_s = config.liveliness_lease_s;
+    }
+    cmd_writer = std::make_unique<CommandWriter>(p, ctx.topic("mpc/command"), cq);
+    diag_writer = std::make_unique<DiagWriter>(p, ctx.topic("mpc/diagnostics"), dds::Qos::stream(10));
+    odom_reader = std::make_unique<OdomReader>(p, ctx.topic("odometry"), dds::Qos::state(),
+                                               [this](const nav_msgs::msg::Odometry& m, const dds::SampleMeta&) { on_odometry(m); });
+    ref_reader = std::make_unique<RefReader>(
+        p, ctx.topic("reference"), dds::Qos::state(),
+        [this](const trajectory_msgs::msg::MultiDOFJointTrajectory& m, const dds::SampleMeta&) { on_reference(m); });
+    timing_reader = std::make_unique<TimingReader>(
+        p, ctx.topic("relay/loop_timing"), dds::Qos::stream(10),
+        [this](const edgefly::msg::LoopTiming& m, const dds::SampleMeta&) {
+          if (m.controller_id() != config.controller_id || !std::isfinite(m.rtt_ms()) || m.rtt_ms() < 0) return;
+          std::lock_guard<std::mutex> lock(mutex);
+          const double rtt_s = m.rtt_ms() * 1e-3;
+          rtt_feedback_s = std::isnan(rtt_feedback_s) ? rtt_s : 0.9 * rtt_feedback_s + 0.1 * rtt_s;
+        });
+  }
+
+  void on_odometry(const nav_msgs::msg::Odometry& m) {
+    const TimeNs receive = now_wall_ns();
+    OdometrySample s;
+    std::lock_guard<std::mutex> lock(mutex);
+    last_input_mono_ns = now_mono_ns();
+    if (!convert::from_msg(m, s)) {
+      ++rej_nonfinite;
+      m_odom_rejected_nonfinite.inc();
+      warn_log.warn(ctx.log(), "odometry rejected: non-finite field or non-unit quaternion");
+      return;
+    }
+    if (s.stamp_ns <= last_odom_stamp_ns) {
+      ++rej_order;
+      m_odom_rejected_order.inc();
+      warn_log.warn(ctx.log(), "odometry rejected: stamp {} not newer than the last accepted {}", s.stamp_ns,
+                    last_odom_stamp_ns);
+      return;
+    }
+    if (config.max_odom_age_s > 0 && ns_to_s(receive - s.stamp_ns) > config.max_odom_age_s) {
+      ++rej_stale;
+      m_odom_rejected_stale.inc();
+      warn_log.warn(ctx.log(), "odometry rejected: {:.3f} s old (max_odom_age_s {:.3f})", ns_to_s(receive - s.stamp_ns),
+                    config.max_odom_age_s);
+      return;
+    }
+    last_odom_stamp_ns = s.stamp_ns;
+    odom = s;
+    odom_receive_ns = receive;
+    odom_new = true;
+    cv.notify_one();
+  }
+
+  void on_reference(const trajectory_msgs::msg::MultiDOFJointTrajectory& m) {
+    ReferencePreview pv;
+    const bool ok = convert::from_msg(m, pv);
+    std::lock_guard<std::mutex> lock(mutex);
+    if (!ok) {
+      ++ref_rejected;
+      m_ref_rejected.inc();
+      warn_log.warn(ctx.log(), "reference rejected: empty, non-finite or unevenly spaced");
+      return;
+    }
+    ref = std::move(pv);
+    have_ref = true;
+  }
+
+  metrics::Health health() {
+    std::lock_guard<std::mutex> lock(mutex);
+    const TimeNs now = now_mono_ns();
+    const bool inputs = last_input_mono_ns != 0 && ns_to_s(now - last_input_mono_ns) < config.health_timeout_s;
+    if (inputs && ns_to_s(now - last_solve_mono_ns) > config.health_timeout_s)
+      return {false, "odometry arrives but no solve for " + std::to_string(ns_to_s(now - last_solve_mono_ns)) + " s"};
+    return {true, inputs ? "solving" : "waiting for odometry/reference"};
+  }
+
+  void publish(const Result& r, TimeNs odom_stamp, TimeNs receive, TimeNs solve_start, TimeNs solve_end) {
+    cmd_msg.seq(++seq);
+    cmd_msg.odom_stamp(convert::to_msg_time(odom_stamp));
+    cmd_msg.odom_receive_stamp(convert::to_msg_time(receive));
+    cmd_msg.solve_start_stamp(convert::to_msg_time(solve_start));
+    cmd_msg.solve_end_stamp(convert::to_msg_time(solve_end));
+    cmd_msg.plan_start_stamp(convert::to_msg_time(r.plan_start_ns));
+    cmd_msg.dt_s(r.dt_s);
+    cmd_msg.delay_compensation_s(r.delay_compensation_s);
+    auto& plan = cmd_msg.plan();
+    plan.resize(r.plan.size());
+    for (std::size_t k = 0; k < r.plan.size(); ++k) {
+      plan[k].thrust_mps2(r.plan[k].thrust_mps2);
+      plan[k].roll_rad(r.plan[k].roll_rad);
+      plan[k].pitch_rad(r.plan[k].pitch_rad);
+      plan[k].yaw_rate_rad_s(r.plan[k].yaw_rate_rad_s);
+    }
+    cmd_msg.status(static_cast<std::uint8_t>(r.status));
+    cmd_msg.iterations(static_cast<std::uint16_t>(r.iterations));
+    cmd_msg.cost(r.cost);
+    const TimeNs send = now_wall_ns();
+    cmd_msg.send_stamp(convert::to_msg_time(send));
+    cmd_msg.header().stamp(cmd_msg.send_stamp());
+    cmd_writer->write(cmd_msg);
+
+    diag_msg.header().stamp(convert::to_msg_time(send));
+    diag_msg.seq(seq);
+    diag_msg.status(static_cast<std::uint8_t>(r.status));
+    diag_msg.iterations(static_cast<std::uint16_t>(r.iterations));
+    diag_msg.cost(r.cost);
+    diag_msg.solve_time_us(r.solve_time_us);
+    diag_msg.max_defect(r.max_defect);
+    diag_msg.delay_compensation_s(r.delay_compensation_s);
+    diag_msg.horizon_steps(static_cast<std::uint16_t>(config.mpc.horizon_steps));
+    diag_msg.solves(solves);
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      diag_msg.odom_rejected_nonfinite(rej_nonfinite);
+      diag_msg.odom_rejected_stale(rej_stale);
+      diag_msg.odom_rejected_order(rej_order);
+      diag_msg.ref_rejected(ref_rejected);
+    }
+    diag_msg.solver_failures(failures);
+    diag_writer->write(diag_msg);
+  }
+
+  void run() {
+    ctx.serve_http([this] { return health(); });
+    ctx.log().info("{} ({} backend, N = {}, dt = {} s, delay compensation {}); waiting for {} and {} ...",
+                   config.controller_id, config.mpc.solver, config.mpc.horizon_steps, config.mpc.dt_s,
+                   config.mpc.delay_compensation ? config.delay_source : "off", ctx.topic("odometry"),
+                   ctx.topic("reference"));
+    const TimeNs min_period = static_cast<TimeNs>(0.9e9 / config.rate_hz);
+    bool announced = false;
+    while (!ctx.shutdown_requested()) {
+      OdometrySample x;
+      ReferencePreview r;
+      TimeNs receive = 0;
+      double rtt = NAN;
+      {
+        std::unique_lock<std::mutex> lock(mutex);
+        if (!cv.wait_for(lock, std::chrono::milliseconds(100), [&] { return odom_new && have_ref; })) continue;
+        if (now_mono_ns() - last_solve_mono_ns < min_period) {
+          odom_new = false;  // faster than rate_hz: skip this sample
+          continue;
+        }
+        odom_new = false;
+        x = odom;
+        receive = odom_receive_ns;
+        r = ref;  // copy: the listener may replace it while we solve
+        rtt = rtt_feedback_s;
+      }
+      if (!announced) {
+        ctx.log().info("inputs arrived: solving at up to {:.0f} Hz", config.rate_hz);
+        announced = true;
+      }
+      double delay = NAN;
+      if (config.delay_source == "fixed") delay = config.fixed_delay_s;
+      else if (config.delay_source == "feedback") delay = rtt;  // NaN until the relay reports: controller uses odom age
+      const TimeNs solve_start = now_wall_ns();
+      const Result& res = controller.step(x, r, solve_start, delay);
+      const TimeNs solve_end = now_wall_ns();
+      last_solve_mono_ns = now_mono_ns();
+      ++solves;
+      m_solves.inc();
+      m_solve_us.observe(res.solve_time_us);
+      m_delay_s.set(res.delay_compensation_s);
+      if (res.status == Status::kSafePlan) {
+        ++failures;
+        m_safe_plans.inc();
+        warn_log.warn(ctx.log(), "solver: safe plan published ({})", res.safe_plan_reason);
+      }
+      publish(res, x.stamp_ns, receive, solve_start, solve_end);
+    }
+  }
+};
+
+MpcNode::MpcNode(app::Context& ctx, const NodeConfig& config) : impl_(std::make_unique<Impl>(ctx, config)) {}
+MpcNode::~MpcNode() = default;
+void MpcNode::run() { impl_->run(); }
+
+}  // namespace edgefly::mpc

@@ -1,0 +1,119 @@
+// edgefly-state-publisher: the simulated vehicle. Runs the URDF-described multirotor in real time
+// (paced on the monotonic clock), takes mav_msgs/RollPitchYawrateThrust into its onboard attitude
+// controller, and publishes nav_msgs/Odometry stamped with the robot clock.
+#include "edgefly/common/app.hpp"
+#include "edgefly/common/clock.hpp"
+#include "edgefly/common/convert.hpp"
+#include "edgefly/state_publisher/vehicle.hpp"
+
+#include <mav_msgs/msg/RollPitchYawrateThrustPubSubTypes.h>
+#include <nav_msgs/msg/OdometryPubSubTypes.h>
+
+#include <mutex>
+
+namespace edgefly::vehicle {
+namespace {
+
+struct Config {
+  std::string urdf = "../urdf/firefly.urdf";  // relative to the config file
+  double odometry_rate_hz = 100.0;
+  std::string frame_id = "world";
+  UrdfOptions urdf_options;
+  SimParams sim;
+  void bind(params::Table& t) {
+    t.add("urdf", &urdf, "vehicle description (URDF with the <edgefly_multirotor> element); relative to the config file");
+    t.add("odometry_rate_hz", &odometry_rate_hz, "odometry publish rate (also the real-time pacing of the simulation)", 1.0, 1000.0);
+    t.add("frame_id", &frame_id, "odometry header.frame_id");
+    vehicle::bind(t, urdf_options);
+    vehicle::bind(t, sim);
+    t.rule([this]() -> std::optional<std::string> {
+      if (sim.rate_hz < odometry_rate_hz)
+        return "sim.rate_hz: " + std::to_string(sim.rate_hz) + " is below odometry_rate_hz " +
+               std::to_string(odometry_rate_hz) + " (the integrator must step at least once per odometry sample)";
+      return std::nullopt;
+    });
+  }
+};
+
+void run(app::Context& ctx, const Config& config) {
+  const std::string urdf_path = ctx.resolve_path(config.urdf);
+  VehicleParams params;
+  try {
+    params = load_urdf_file(urdf_path, config.urdf_options);
+  } catch (const UrdfError& e) {
+    throw params::ConfigError(std::string("urdf: ") + e.what());
+  }
+  Vehicle vehicle(params, config.sim);
+  std::mutex mutex;
+  auto& m = ctx.metrics();
+  auto& m_cmds = m.counter("edgefly_vehicle_commands_total", "attitude-thrust commands applied");
+  auto& m_rejected = m.counter("edgefly_vehicle_commands_rejected_total", "commands dropped (NaN/Inf or out of range)");
+  auto& m_overruns = m.gauge("edgefly_vehicle_overruns", "real-time pacing overruns");
+  auto& m_z = m.gauge("edgefly_vehicle_altitude_m", "altitude");
+  app::RateLimitedLog warn_log{1.0};
+  TimeNs last_cmd_mono = 0;
+
+  auto& p = ctx.participant();
+  dds::Writer<nav_msgs::msg::Odometry, nav_msgs::msg::OdometryPubSubType> odom_writer(p, ctx.topic("odometry"),
+                                                                                       dds::Qos::state());
+  dds::Reader<mav_msgs::msg::RollPitchYawrateThrust, mav_msgs::msg::RollPitchYawrateThrustPubSubType> cmd_reader(
+      p, ctx.topic("command/roll_pitch_yawrate_thrust"), dds::Qos::state(),
+      [&](const mav_msgs::msg::RollPitchYawrateThrust& msg, const dds::SampleMeta&) {
+        AttitudeThrustCommand cmd;
+        const bool finite = convert::from_msg(msg, cmd);
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!finite) cmd.thrust_n = std::nan("");  // let the vehicle's validation count it as non-finite
+        if (vehicle.apply(cmd)) {
+          m_cmds.inc();
+          last_cmd_mono = now_mono_ns();
+        } else {
+          m_rejected.inc();
+          warn_log.warn(ctx.log(), "command rejected (non-finite or out of range): thrust {} N roll {} pitch {} yaw rate {}",
+                        cmd.thrust_n, cmd.roll_rad, cmd.pitch_rad, cmd.yaw_rate_rad_s);
+        }
+      });
+  ctx.serve_http([&] {
+    std::lock_guard<std::mutex> lock(mutex);
+    return metrics::Health{true, vehicle.landed() ? "landed" : "flying"};
+  });
+  ctx.log().info("{}: {:.3f} kg, {} rotors, max thrust {:.1f} N; publishing {} at {} Hz; waiting for {} ...",
+                 params.name, params.mass_kg, params.rotor_count(), params.max_total_thrust_n(), ctx.topic("odometry"),
+                 config.odometry_rate_hz, ctx.topic("command/roll_pitch_yawrate_thrust"));
+  RateLoop loop(config.odometry_rate_hz);
+  const double dt = 1.0 / config.odometry_rate_hz;
+  nav_msgs::msg::Odometry msg;
+  const std::string child = ctx.ns() + "/base_link";
+  bool got_command = false;
+  while (!ctx.shutdown_requested()) {
+    loop.wait();
+    OdometrySample s;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      vehicle.advance(dt);
+      s = vehicle.odometry(now_wall_ns());
+      m_z.set(s.p_W.z());
+      if (!got_command && last_cmd_mono != 0) {
+        got_command = true;
+        ctx.log().info("first command received: flying");
+      }
+    }
+    convert::to_msg(s, config.frame_id, child, msg);
+    odom_writer.write(msg);
+    m_overruns.set(static_cast<double>(loop.overruns()));
+  }
+  ctx.log().info("stopped: {} commands applied, {} rejected, {} pacing overruns", m_cmds.value(), m_rejected.value(),
+                 loop.overruns());
+}
+
+}  // namespace
+}  // namespace edgefly::vehicle
+
+int main(int argc, char** argv) {
+  edgefly::vehicle::Config config;
+  return edgefly::app::run(
+      argc, argv,
+      {"edgefly-state-publisher", "Simulated multirotor (URDF) publishing odometry, flying attitude-thrust commands",
+       "state_publisher"},
+      [&](edgefly::params::Table& t, CLI::App&) { config.bind(t); },
+      [&](edgefly::app::Context& ctx) { edgefly::vehicle::run(ctx, config); });
+}

@@ -1,0 +1,3 @@
+# Scenario "security-off": DDS without authentication or encryption (trials only).
+security:
+  enabled: false

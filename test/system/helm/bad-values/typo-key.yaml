@@ -1,0 +1,3 @@
+# expect: additional properties 'hostNetwrok' not allowed
+# A misspelt key must fail, not be ignored.
+hostNetwrok: false

@@ -1,0 +1,335 @@
+#!/usr/bin/env python3
+"""system.helm.render: renders the edgefly chart for each scenario and asserts on the objects -
+placement, probes, QoS, discovery addresses, one MPC per vehicle, hot standby, security, labels,
+checksum annotations. Prints every check; exits 1 if any failed. Needs helm and PyYAML."""
+import os
+import subprocess
+import sys
+
+import yaml
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+# EDGEFLY_CHART: render another copy of the chart (used to check that these checks can fail).
+CHART = os.environ.get("EDGEFLY_CHART") or os.path.normpath(os.path.join(HERE, "..", "..", "..", "helm", "edgefly"))
+RELEASE, NAMESPACE = "edgefly", "edgefly"
+CP_LABEL = "node-role.kubernetes.io/control-plane"
+
+passed, failed = 0, []
+
+
+def check(cond, what):
+    global passed
+    if cond:
+        passed += 1
+    else:
+        failed.append(what)
+        print("FAIL " + what)
+    return cond
+
+
+def render(*args):
+    cmd = ["helm", "template", RELEASE, CHART, "--namespace", NAMESPACE] + list(args)
+    out = subprocess.run(cmd, capture_output=True, text=True, timeout=60)
+    if out.returncode != 0:
+        print("FAIL rendering %s:\n%s" % (" ".join(args), out.stderr))
+        sys.exit(1)
+    return [d for d in yaml.safe_load_all(out.stdout) if d]
+
+
+def values(*files):
+    """The chart's values.yaml overlaid with the scenario files (shallow enough for our checks)."""
+    def merge(a, b):
+        for k, v in b.items():
+            if isinstance(v, dict) and isinstance(a.get(k), dict):
+                merge(a[k], v)
+            else:
+                a[k] = v
+        return a
+    v = yaml.safe_load(open(os.path.join(CHART, "values.yaml")))
+    for f in files:
+        merge(v, yaml.safe_load(open(f)) or {})
+    return v
+
+
+def kind(objs, k, component=None):
+    return [o for o in objs if o["kind"] == k and
+            (component is None or o["metadata"]["labels"].get("app.kubernetes.io/component") == component)]
+
+
+def pod_spec(o):
+    return o["spec"] if o["kind"] == "Pod" else o["spec"]["template"]["spec"]
+
+
+def env_of(c):
+    return {e["name"]: e.get("value") for e in c.get("env", [])}
+
+
+def node_terms(spec):
+    aff = spec.get("affinity", {}).get("nodeAffinity", {})
+    req = aff.get("requiredDuringSchedulingIgnoredDuringExecution", {})
+    return [e for t in req.get("nodeSelectorTerms", []) for e in t.get("matchExpressions", [])]
+
+
+def anti_terms(spec):
+    anti = spec.get("affinity", {}).get("podAntiAffinity", {})
+    terms = list(anti.get("requiredDuringSchedulingIgnoredDuringExecution", []))
+    terms += [w["podAffinityTerm"] for w in anti.get("preferredDuringSchedulingIgnoredDuringExecution", [])]
+    return terms, bool(anti.get("requiredDuringSchedulingIgnoredDuringExecution"))
+
+
+def cpu_is_integer(q):
+    return str(q).isdigit() and int(q) >= 1
+
+
+def check_scenario(name, files):
+    args = sum((["-f", f] for f in files), [])
+    objs = render(*args)
+    v = values(*files)
+    print("== scenario %s: %d objects" % (name, len(objs)))
+    servers = v["discovery"]["servers"]
+    host_net = v["hostNetwork"]
+    sec = v["security"]
+    vehicles = v["vehicles"]
+    replicas = v["mpc"]["replicas"]
+    if v["discovery"]["hostAddresses"]:
+        addrs = ["%s:%d" % (a, s["port"]) for a, s in zip(v["discovery"]["hostAddresses"], servers)]
+    else:
+        addrs = ["%s-discovery-%d.%s.svc.cluster.local:%d" % (RELEASE, i, NAMESPACE, s["port"])
+                 for i, s in enumerate(servers)]
+    want_ds = ";".join(addrs)
+
+    # --- labels: standard set everywhere; selectors stable (no chart/app version).
+    for o in objs:
+        labels = o["metadata"].get("labels", {})
+        for key in ("app.kubernetes.io/name", "app.kubernetes.io/instance", "app.kubernetes.io/version",
+                    "app.kubernetes.io/managed-by", "helm.sh/chart"):
+            check(key in labels, "%s %s %s: label %s" % (name, o["kind"], o["metadata"]["name"], key))
+        sels = []
+        if o["kind"] in ("Deployment", "PodDisruptionBudget"):
+            sels.append(o["spec"]["selector"]["matchLabels"])
+        if o["kind"] == "Service":
+            sels.append(o["spec"]["selector"])
+        for s in sels:
+            check(not ({"helm.sh/chart", "app.kubernetes.io/version"} & set(s)),
+                  "%s %s %s: selector carries no version" % (name, o["kind"], o["metadata"]["name"]))
+        if o["kind"] == "Deployment":
+            tl = o["spec"]["template"]["metadata"]["labels"]
+            check(all(tl.get(k) == val for k, val in sels[0].items()),
+                  "%s %s: pod labels match its selector" % (name, o["metadata"]["name"]))
+
+    # --- every pod: non-root, no privilege, read-only root, pinned image, host networking as set.
+    pods = kind(objs, "Deployment") + kind(objs, "Pod")
+    for o in pods:
+        spec, n = pod_spec(o), o["metadata"]["name"]
+        check(spec["securityContext"].get("runAsNonRoot") is True and spec["securityContext"].get("runAsUser") == 10001,
+              "%s %s: runs as uid 10001, non-root" % (name, n))
+        check(spec.get("hostNetwork") == host_net, "%s %s: hostNetwork=%s" % (name, n, host_net))
+        check(spec.get("dnsPolicy") == ("ClusterFirstWithHostNet" if host_net else "ClusterFirst"),
+              "%s %s: dnsPolicy fits hostNetwork" % (name, n))
+        for c in spec["containers"]:
+            sc = c["securityContext"]
+            check(sc.get("privileged") is False and sc.get("allowPrivilegeEscalation") is False
+                  and sc.get("readOnlyRootFilesystem") is True, "%s %s/%s: not privileged, read-only root" % (name, n, c["name"]))
+            check(c["image"] == "edgefly/edgefly:0.1.0", "%s %s/%s: image edgefly/edgefly:0.1.0 (got %s)" % (name, n, c["name"], c["image"]))
+            check(c["resources"]["requests"] == c["resources"]["limits"], "%s %s/%s: requests == limits" % (name, n, c["name"]))
+            for p in c.get("ports", []):
+                check(("hostPort" in p) == host_net, "%s %s/%s: hostPort only with hostNetwork" % (name, n, c["name"]))
+
+    # --- discovery servers: ids 0..n-1, ports, control-plane placement, Recreate, spread, Services.
+    disc = sorted(kind(objs, "Deployment", "discovery"), key=lambda o: o["metadata"]["name"])
+    check(len(disc) == len(servers) >= 2, "%s: %d discovery Deployments (want %d >= 2)" % (name, len(disc), len(servers)))
+    for i, o in enumerate(disc):
+        spec = pod_spec(o)
+        cmd = spec["containers"][0]["command"]
+        want = ["fastdds", "discovery", "-i", str(i), "-l", "0.0.0.0", "-p", str(servers[i]["port"])]
+        check(cmd[:8] == want, "%s discovery-%d: command %s (got %s)" % (name, i, " ".join(want), " ".join(cmd)))
+        check(("-x" in cmd) == sec["enabled"], "%s discovery-%d: security profile (-x) iff security.enabled" % (name, i))
+        check(o["spec"]["strategy"]["type"] == "Recreate", "%s discovery-%d: strategy Recreate" % (name, i))
+        check({"key": CP_LABEL, "operator": "Exists"} in node_terms(spec), "%s discovery-%d: required on control-plane" % (name, i))
+        check(any(t.get("key") == CP_LABEL and t.get("effect") == "NoSchedule" for t in spec.get("tolerations", [])),
+              "%s discovery-%d: tolerates control-plane NoSchedule" % (name, i))
+        terms, _ = anti_terms(spec)
+        check(any(t["topologyKey"] == "kubernetes.io/hostname" and
+                  t["labelSelector"]["matchLabels"].get("app.kubernetes.io/component") == "discovery" for t in terms),
+              "%s discovery-%d: anti-affinity between servers" % (name, i))
+        c = spec["containers"][0]
+        for probe in ("startupProbe", "readinessProbe", "livenessProbe"):
+            check(probe in c, "%s discovery-%d: %s" % (name, i, probe))
+        check(spec["terminationGracePeriodSeconds"] <= 10, "%s discovery-%d: short grace period" % (name, i))
+    svcs = sorted(kind(objs, "Service", "discovery"), key=lambda o: o["metadata"]["name"])
+    check(len(svcs) == len(servers), "%s: one Service per discovery server" % name)
+    for i, s in enumerate(svcs):
+        p = s["spec"]["ports"][0]
+        check(p["port"] == servers[i]["port"] and p["targetPort"] == servers[i]["port"] and p["protocol"] == "UDP",
+              "%s Service discovery-%d: fixed UDP port %d" % (name, i, servers[i]["port"]))
+        check(s["spec"]["selector"].get("edgefly.io/discovery-id") == str(i), "%s Service discovery-%d: selects server %d" % (name, i, i))
+        if v["discovery"]["service"].get("nodePorts"):
+            check(p.get("nodePort") == v["discovery"]["service"]["nodePorts"][i], "%s Service discovery-%d: fixed nodePort" % (name, i))
+
+    # --- MPC: one Deployment per vehicle and replica, worker placement, probes, Guaranteed QoS.
+    mpcs = kind(objs, "Deployment", "mpc")
+    check(len(mpcs) == len(vehicles) * replicas,
+          "%s: %d MPC Deployments (want %d vehicles x %d)" % (name, len(mpcs), len(vehicles), replicas))
+    ports_seen = set()
+    for veh, vv in vehicles.items():
+        mine = sorted([o for o in mpcs if o["metadata"]["labels"].get("edgefly.io/vehicle") == veh],
+                      key=lambda o: o["metadata"]["name"])
+        check(len(mine) == replicas, "%s %s: %d MPC Deployment(s)" % (name, veh, replicas))
+        strengths, ids = [], []
+        for idx, o in enumerate(mine):
+            n = o["metadata"]["name"]
+            spec = pod_spec(o)
+            c = spec["containers"][0]
+            cmd = c["command"]
+            port = vv["metricsPort"] + idx * v["mpc"]["standbyMetricsPortOffset"]
+            ports_seen.add(port)
+            want = ["edgefly-mpc", "--config", "/etc/edgefly/mpc.yaml", "--namespace", veh,
+                    "--metrics-port", str(port), "--set", "metrics.bind=0.0.0.0"]
+            check(cmd[:9] == want, "%s %s: command %s" % (name, n, " ".join(want)))
+            cid = cmd[cmd.index("--controller-id") + 1] if "--controller-id" in cmd else None
+            ids.append(cid)
+            st = [a for a in cmd if a.startswith(v["mpc"]["ownershipStrengthKey"] + "=")]
+            if st:
+                strengths.append(int(st[0].split("=")[1]))
+            env = env_of(c)
+            check(env.get("FASTRTPS_DEFAULT_PROFILES_FILE") == "/etc/edgefly/dds/profiles.xml", "%s %s: DDS profile env" % (name, n))
+            check(CP_LABEL not in (spec.get("nodeSelector") or {}), "%s %s: no control-plane nodeSelector" % (name, n))
+            check({"key": CP_LABEL, "operator": "DoesNotExist"} in node_terms(spec), "%s %s: required off the control-plane" % (name, n))
+            check(not any(t.get("key") == CP_LABEL for t in spec.get("tolerations", [])), "%s %s: does not tolerate control-plane" % (name, n))
+            for probe in ("startupProbe", "readinessProbe", "livenessProbe"):
+                hg = c.get(probe, {}).get("httpGet", {})
+                check(hg.get("path") == "/healthz" and hg.get("port") == port, "%s %s: %s GET /healthz on %d" % (name, n, probe, port))
+            for cc in spec["containers"]:
+                r = cc["resources"]
+                check(r["requests"] == r["limits"] and set(r["limits"]) >= {"cpu", "memory"},
+                      "%s %s/%s: Guaranteed QoS (requests == limits, cpu+memory)" % (name, n, cc["name"]))
+            check(cpu_is_integer(c["resources"]["limits"]["cpu"]), "%s %s: integer CPU (got %s)" % (name, n, c["resources"]["limits"]["cpu"]))
+            strat = o["spec"]["strategy"]
+            check(strat["type"] == "RollingUpdate" and strat["rollingUpdate"] == {"maxSurge": 1, "maxUnavailable": 0},
+                  "%s %s: RollingUpdate maxSurge 1 / maxUnavailable 0" % (name, n))
+            check(spec["terminationGracePeriodSeconds"] <= 10, "%s %s: short grace period" % (name, n))
+            ann = o["spec"]["template"]["metadata"]["annotations"]
+            check("checksum/config" in ann and "checksum/dds" in ann, "%s %s: checksum annotations" % (name, n))
+            mounts = {m["mountPath"]: m for m in c["volumeMounts"]}
+            check("/etc/edgefly/mpc.yaml" in mounts and "/etc/edgefly/dds" in mounts, "%s %s: mounts mpc.yaml and the DDS profile" % (name, n))
+            if sec["enabled"]:
+                check("dds.security_dir=" + sec["mountPath"] in cmd and sec["mountPath"] in mounts
+                      and any(vol.get("secret", {}).get("secretName") == sec["existingSecret"] for vol in spec["volumes"]),
+                      "%s %s: security Secret mounted at %s and passed" % (name, n, sec["mountPath"]))
+            else:
+                check(not any("security" in a for a in cmd) and not any("secret" in vol for vol in spec["volumes"]),
+                      "%s %s: no security material when security is off" % (name, n))
+            if replicas == 2:
+                terms, required = anti_terms(spec)
+                other = "mpc-b" if idx == 0 else "mpc-a"
+                check(any(t["topologyKey"] == "kubernetes.io/hostname" and
+                          t["labelSelector"]["matchLabels"].get("edgefly.io/replica") == other and
+                          t["labelSelector"]["matchLabels"].get("edgefly.io/vehicle") == veh for t in terms),
+                      "%s %s: anti-affinity to %s of %s across nodes" % (name, n, other, veh))
+                check(required == (v["mpc"]["standbyAntiAffinity"] == "required"), "%s %s: anti-affinity strength as set" % (name, n))
+        if replicas == 2:
+            check(ids == ["mpc-a", "mpc-b"], "%s %s: controller ids mpc-a, mpc-b (got %s)" % (name, veh, ids))
+            check(strengths == v["mpc"]["ownershipStrengths"] and len(set(strengths)) == 2,
+                  "%s %s: distinct ownership strengths %s" % (name, veh, strengths))
+        else:
+            check(ids == ["mpc-a"] and not strengths, "%s %s: single controller mpc-a, no strength override" % (name, veh))
+    check(len(ports_seen) == len(mpcs), "%s: every MPC has its own metrics port" % name)
+
+    # --- both discovery servers in every participant's environment (MPC, simulation, test).
+    participants = [(o, c) for o in pods if o["metadata"]["labels"].get("app.kubernetes.io/component") != "discovery"
+                    for c in pod_spec(o)["containers"]]
+    check(len(participants) >= len(mpcs), "%s: participants found" % name)
+    for o, c in participants:
+        check(env_of(c).get("ROS_DISCOVERY_SERVER") == want_ds,
+              "%s %s/%s: ROS_DISCOVERY_SERVER=%s (got %s)" % (name, o["metadata"]["name"], c["name"], want_ds, env_of(c).get("ROS_DISCOVERY_SERVER")))
+
+    # --- PDB per vehicle covering its MPC pods; optional PriorityClass.
+    pdbs = kind(objs, "PodDisruptionBudget")
+    check(len(pdbs) == len(vehicles), "%s: one PodDisruptionBudget per vehicle" % name)
+    for p in pdbs:
+        sel = p["spec"]["selector"]["matchLabels"]
+        covered = [o for o in mpcs if all(o["spec"]["template"]["metadata"]["labels"].get(k) == x for k, x in sel.items())]
+        check(len(covered) == replicas and p["spec"]["minAvailable"] == v["mpc"]["podDisruptionBudget"]["minAvailable"],
+              "%s PDB %s: covers the vehicle's %d MPC pod(s)" % (name, p["metadata"]["name"], replicas))
+    if v["priorityClass"]["create"]:
+        pcs = kind(objs, "PriorityClass")
+        check(len(pcs) == 1 and all(pod_spec(o).get("priorityClassName") == pcs[0]["metadata"]["name"] for o in mpcs),
+              "%s: PriorityClass created and used by every MPC" % name)
+
+    # --- ConfigMaps: the DDS profile (UDP only) and the MPC YAML.
+    cms = {o["metadata"]["name"]: o for o in kind(objs, "ConfigMap")}
+    dds = cms.get(RELEASE + "-dds", {}).get("data", {})
+    check("UDPv4" in dds.get("profiles.xml", "") and "<useBuiltinTransports>false" in dds.get("profiles.xml", ""),
+          "%s: DDS profile is UDPv4-only" % name)
+    if sec["enabled"]:
+        check("<discoveryProtocol>SERVER</discoveryProtocol>" in dds.get("discovery-security.xml", ""),
+              "%s: discovery security profile keeps the SERVER protocol" % name)
+    check(yaml.safe_load(cms.get(RELEASE + "-config", {}).get("data", {}).get("mpc.yaml", "x: [")) == v["mpc"]["config"],
+          "%s: mpc.yaml holds mpc.config" % name)
+
+    # --- simulation and the helm test hook.
+    sims = kind(objs, "Deployment", "simulation")
+    if v["simulation"]["enabled"]:
+        check(len(sims) == len(vehicles), "%s: one simulation Deployment per vehicle" % name)
+        for o in sims:
+            exes = [c["command"][0] for c in pod_spec(o)["containers"]]
+            check(exes == ["edgefly-state-publisher", "edgefly-reference-generator", "edgefly-command-relay"],
+                  "%s %s: state publisher, reference generator, command relay" % (name, o["metadata"]["name"]))
+    else:
+        check(not sims, "%s: no simulation unless enabled" % name)
+    tests = kind(objs, "Pod", "test")
+    check(len(tests) == (len(vehicles) if v["tests"]["enabled"] else 0) and
+          all(t["metadata"]["annotations"].get("helm.sh/hook") == "test" for t in tests),
+          "%s: one helm test hook Pod per vehicle" % name)
+    for t in tests:
+        script = t["spec"]["containers"][0]["command"][-1]
+        check("edgefly-recorder" in script and "final_state" in script and "accepted" in script,
+              "%s %s: records and checks final_state/accepted" % (name, t["metadata"]["name"]))
+    if not host_net:
+        check(all(o["spec"]["type"] == v["discovery"]["service"]["type"] for o in svcs), "%s: Service type as set" % name)
+
+
+def annotations(objs, component):
+    return {o["metadata"]["name"]: o["spec"]["template"]["metadata"].get("annotations", {})
+            for o in kind(objs, "Deployment", component)}
+
+
+def check_checksums():
+    print("== checksum annotations")
+    sim = os.path.join(CHART, "ci", "simulation-values.yaml")
+    base = render("-f", sim)
+    changed_mpc = render("-f", sim, "--set", "mpc.config.log_level=debug")
+    changed_dds = render("-f", sim, "--set-string", "dds.profilesXml=<profiles xmlns=\"fastRTPS_Profiles\"/>")
+    changed_sim = render("-f", sim, "--set", "simulation.referenceGenerator.config.log_level=debug")
+    a0, a1, a2, a3 = (annotations(x, "mpc") for x in (base, changed_mpc, changed_dds, changed_sim))
+    for n in a0:
+        check(a0[n]["checksum/config"] != a1[n]["checksum/config"], "mpc.config change rolls %s (checksum/config)" % n)
+        check(a0[n]["checksum/dds"] != a2[n]["checksum/dds"], "dds.profilesXml change rolls %s (checksum/dds)" % n)
+        check(a0[n] == a3[n], "simulation config change leaves %s alone" % n)
+    s0, s1, s3 = (annotations(x, "simulation") for x in (base, changed_mpc, changed_sim))
+    for n in s0:
+        check(s0[n] != s3[n], "simulation config change rolls %s" % n)
+        check(s0[n] == s1[n], "mpc.config change leaves %s alone" % n)
+    d0, d1, d2 = (annotations(x, "discovery") for x in (base, changed_mpc, changed_dds))
+    check(bool(d0) and d0 == d1 == d2, "MPC/DDS-profile changes never restart the discovery servers (Fast DDS 2.9 bug)")
+    # The rendered objects are deterministic: two renders give the same checksums.
+    check(annotations(render("-f", sim), "mpc") == a0, "renders are deterministic")
+
+
+def main():
+    scenarios = [("chart-values", [])]
+    ci = os.path.join(CHART, "ci")
+    for f in sorted(os.listdir(ci)):
+        if f.endswith("-values.yaml"):
+            scenarios.append((f[:-len("-values.yaml")], [os.path.join(ci, f)]))
+    for name, files in scenarios:
+        before = len(failed)
+        check_scenario(name, files)
+        print("   %s: %s" % (name, "ok" if len(failed) == before else "%d failed" % (len(failed) - before)))
+    check_checksums()
+    print("render: %d checks passed, %d failed" % (passed, len(failed)))
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

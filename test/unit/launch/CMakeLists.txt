@@ -1,0 +1,14 @@
+# Unit tests of edgefly_launch_core (no processes). Added from components/launch/CMakeLists.txt;
+# the guard keeps a second add_subdirectory (if test/unit lists `launch` later) harmless.
+if(TARGET edgefly_launch_unit_tests)
+  return()
+endif()
+add_executable(edgefly_launch_unit_tests
+  expand_test.cpp
+  launch_file_test.cpp
+  start_order_test.cpp
+  exit_policy_test.cpp
+  exec_plan_test.cpp
+  output_lines_test.cpp)
+target_link_libraries(edgefly_launch_unit_tests PRIVATE edgefly_launch_core GTest::gtest_main edgefly_warnings)
+gtest_discover_tests(edgefly_launch_unit_tests PROPERTIES LABELS unit)
