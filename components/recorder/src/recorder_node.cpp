@@ -365,6 +365,7 @@ RecorderNode::~RecorderNode() {
 
 void RecorderNode::run() {
   auto& ctx = impl_->ctx;
+  ctx.serve_http([] { return metrics::Health{}; });
   ctx.log().info("recording {} into {} (waiting for {} ...)", ctx.ns(), impl_->dir.string(), ctx.topic("odometry"));
   const auto period = std::chrono::duration_cast<std::chrono::nanoseconds>(
       std::chrono::duration<double>(impl_->config.progress_period_s > 0 ? impl_->config.progress_period_s : 1.0));

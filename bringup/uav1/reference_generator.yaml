@@ -1,0 +1,8 @@
+# The reference trajectory. The paper flies a circle and a helix; default here: the helix.
+# All keys: edgefly-reference-generator --print-keys
+namespace: uav1
+type: helix                         # hover | step | circle | helix | figure8 | waypoints
+publish_rate_hz: 100
+start_mode: odometry                # ramp in from where the vehicle is
+metrics:
+  port: 9102
