@@ -173,7 +173,8 @@ struct MpcNode::Impl {
   metrics::Health health() {
     std::lock_guard<std::mutex> lock(mutex);
     const TimeNs now = now_mono_ns();
-    const bool inputs = last_input_mono_ns != 0 && ns_to_s(now - last_input_mono_ns) < config.health_timeout_s;
+    // Unhealthy only when it could solve (odometry recent and a reference present) but does not.
+    const bool inputs = have_ref && last_input_mono_ns != 0 && ns_to_s(now - last_input_mono_ns) < config.health_timeout_s;
     if (inputs && ns_to_s(now - last_solve_mono_ns) > config.health_timeout_s)
       return {false, "odometry arrives but no solve for " + std::to_string(ns_to_s(now - last_solve_mono_ns)) + " s"};
     return {true, inputs ? "solving" : "waiting for odometry/reference"};

@@ -214,3 +214,23 @@ TEST(MpcCeresResiduals, StateInputAndRateCostsMatchAutoDiff) {
 
 }  // namespace
 }  // namespace edgefly::mpc
+
+namespace edgefly::mpc {
+namespace {
+
+TEST(MpcModel, StructuredJacobianProductsEqualDenseOnes) {
+  Random rnd;
+  for (int trial = 0; trial < 20; ++trial) {
+    const Model m = random_model(rnd);
+    StateMat A;
+    m.step_jacobians(rnd.state(), rnd.input(), 0.01, nullptr, &A, nullptr);
+    const StateMat P = StateMat::Random();
+    const Eigen::Matrix<double, kNu, kNx> R = Eigen::Matrix<double, kNu, kNx>::Random();
+    EXPECT_LT((times_A<kNx>(P, A) - P * A).cwiseAbs().maxCoeff(), 1e-14);
+    EXPECT_LT((times_A<kNu>(R, A) - R * A).cwiseAbs().maxCoeff(), 1e-14);
+    EXPECT_LT((A_transpose_times<kNx>(A, P) - A.transpose() * P).cwiseAbs().maxCoeff(), 1e-14);
+  }
+}
+
+}  // namespace
+}  // namespace edgefly::mpc

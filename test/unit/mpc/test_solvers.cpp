@@ -44,6 +44,7 @@ TEST_P(MpcBackends, BoundsAreNeverViolatedOnSaturatedProblems) {
   std::mt19937 gen(7);
   std::uniform_real_distribution<double> far(-6.0, 6.0), vel(-4.0, 4.0), ang(-0.5, 0.5);
   auto solver = make_solver(p);
+  RiccatiSolver exact(Params{});  // decides whether the problem's optimum is saturated
   int saturated = 0;
   for (int trial = 0; trial < 20; ++trial) {
     StateVec x0 = hover_state({0, 0, 2});
@@ -54,15 +55,18 @@ TEST_P(MpcBackends, BoundsAreNeverViolatedOnSaturatedProblems) {
     solver->reset();
     const SolveStats st = solver->solve(d);
     ASSERT_TRUE(st.usable) << "trial " << trial;
-    bool any_at_bound = false;
     for (const InputVec& u : solver->inputs()) {
       ASSERT_TRUE(u.allFinite());
       for (int i = 0; i < kNu; ++i) {
         EXPECT_GE(u[i], d.u_min[i]) << "trial " << trial;
         EXPECT_LE(u[i], d.u_max[i]) << "trial " << trial;
-        any_at_bound = any_at_bound || u[i] <= d.u_min[i] + 1e-6 || u[i] >= d.u_max[i] - 1e-6;
       }
     }
+    exact.reset();
+    exact.solve(d);
+    bool any_at_bound = false;
+    for (const InputVec& u : exact.inputs())
+      any_at_bound = any_at_bound || ((u - d.u_min).array() < 1e-6).any() || ((d.u_max - u).array() < 1e-6).any();
     saturated += any_at_bound ? 1 : 0;
   }
   EXPECT_GE(saturated, 15);  // the problems really are saturated

@@ -1,0 +1,41 @@
+# Test flight with a fault: the loopback loop plus a "fault" process that freezes the MPC (SIGSTOP,
+# a hung controller) FAULT_AT seconds after it starts. Used by the failsafe integration test.
+run_dir: runs/${RUN_NAME}
+vars:
+  DURATION: "30"
+  TRAJECTORY: hover
+  FAULT_AT: "10"
+  DS_PORT: "11811"
+  CFG: ${LAUNCH_DIR}/../uav1
+env:
+  ROS_DISCOVERY_SERVER: "127.0.0.1:${DS_PORT}"
+processes:
+  - name: discovery
+    command: [fastdds, discovery, -i, "0", -l, 127.0.0.1, -p, "${DS_PORT}"]
+    ready: {log_contains: "Server is running"}
+    ready_timeout_s: 15
+  - name: vehicle
+    command: [edgefly-state-publisher, --config, "${CFG}/state_publisher.yaml"]
+    after: [discovery]
+    ready: {http: "http://127.0.0.1:9101/healthz"}
+  - name: mpc
+    command: [edgefly-mpc, --config, "${CFG}/mpc.yaml"]
+    after: [discovery]
+    ready: {http: "http://127.0.0.1:9103/healthz"}
+  - name: relay
+    command: [edgefly-command-relay, --config, "${CFG}/command_relay.yaml"]
+    after: [discovery]
+    ready: {http: "http://127.0.0.1:9104/healthz"}
+  - name: recorder
+    command: [edgefly-recorder, --config, "${CFG}/recorder.yaml", --set, "output_dir=${RUN_DIR}", --duration, "${DURATION}"]
+    after: [vehicle, mpc, relay]
+    ready: {http: "http://127.0.0.1:9105/healthz"}
+    role: primary
+  - name: reference
+    command: [edgefly-reference-generator, --config, "${CFG}/reference_generator.yaml", --set, "type=${TRAJECTORY}"]
+    after: [recorder]
+    ready: {http: "http://127.0.0.1:9102/healthz"}
+  - name: fault
+    command: [sh, -c, "sleep ${FAULT_AT}; echo freezing the MPC; pkill -STOP -x edgefly-mpc; exec sleep 100000"]
+    after: [reference]
+    stop_signal: TERM

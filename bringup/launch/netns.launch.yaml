@@ -1,0 +1,43 @@
+# The closed loop across two "hosts": robot-side components in network namespace ${NS_ROBOT}, the edge
+# (discovery server + MPC) in ${NS_EDGE}, joined by a veth pair; discovery through the server's
+# address. Create the namespaces first (test/system/netns_loop.sh does, and removes them after).
+run_dir: runs/${RUN_NAME}
+vars:
+  DURATION: "25"
+  TRAJECTORY: circle
+  CFG: ${LAUNCH_DIR}/../uav1
+  EDGE_IP: 10.213.7.1
+env:
+  ROS_DISCOVERY_SERVER: "${EDGE_IP}:11811"
+processes:
+  - name: discovery
+    netns: ${NS_EDGE}
+    command: [fastdds, discovery, -i, "0", -l, "${EDGE_IP}", -p, "11811"]
+    ready: {log_contains: "Server is running"}
+    ready_timeout_s: 15
+  - name: mpc
+    netns: ${NS_EDGE}
+    command: [edgefly-mpc, --config, "${CFG}/mpc.yaml"]
+    after: [discovery]
+    ready: {delay_s: 0.5}
+  - name: vehicle
+    netns: ${NS_ROBOT}
+    command: [edgefly-state-publisher, --config, "${CFG}/state_publisher.yaml"]
+    after: [discovery]
+    ready: {delay_s: 0.5}
+  - name: relay
+    netns: ${NS_ROBOT}
+    command: [edgefly-command-relay, --config, "${CFG}/command_relay.yaml"]
+    after: [discovery]
+    ready: {delay_s: 0.5}
+  - name: recorder
+    netns: ${NS_ROBOT}
+    command: [edgefly-recorder, --config, "${CFG}/recorder.yaml", --set, "output_dir=${RUN_DIR}", --duration, "${DURATION}"]
+    after: [vehicle, mpc, relay]
+    ready: {delay_s: 0.5}
+    role: primary
+  - name: reference
+    netns: ${NS_ROBOT}
+    command: [edgefly-reference-generator, --config, "${CFG}/reference_generator.yaml", --set, "type=${TRAJECTORY}"]
+    after: [recorder]
+    ready: {delay_s: 0.3}

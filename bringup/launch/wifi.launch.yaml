@@ -1,0 +1,34 @@
+# The closed loop through an emulated WiFi link (the kernel here has no netem): robot side in DDS
+# domain 0, edge (MPC) in domain 1, and edgefly-link-emulator forwarding between them with the
+# paper's mean one-way delays (14.2 ms up, 17.6 ms down). Simple multicast discovery on loopback.
+#   edgefly-launch bringup/launch/wifi.launch.yaml --var DURATION=40
+run_dir: runs/${RUN_NAME}
+vars:
+  DURATION: "40"
+  TRAJECTORY: helix
+  CFG: ${LAUNCH_DIR}/../uav1
+  MPC_EXTRA: "delay.compensation=true"
+processes:
+  - name: link
+    command: [edgefly-link-emulator, --config, "${CFG}/link_emulator.yaml", --set, dds.discovery=simple]
+    ready: {http: "http://127.0.0.1:9106/healthz"}
+  - name: vehicle
+    command: [edgefly-state-publisher, --config, "${CFG}/state_publisher.yaml", --set, dds.discovery=simple, --domain-id, "0"]
+    ready: {http: "http://127.0.0.1:9101/healthz"}
+  - name: mpc
+    command: [edgefly-mpc, --config, "${CFG}/mpc.yaml", --set, dds.discovery=simple, --domain-id, "1", --set, "${MPC_EXTRA}"]
+    ready: {http: "http://127.0.0.1:9103/healthz"}
+  - name: relay
+    command: [edgefly-command-relay, --config, "${CFG}/command_relay.yaml", --set, dds.discovery=simple, --domain-id, "0"]
+    ready: {http: "http://127.0.0.1:9104/healthz"}
+  - name: recorder
+    command: [edgefly-recorder, --config, "${CFG}/recorder.yaml", --set, dds.discovery=simple, --domain-id, "0",
+              --set, "output_dir=${RUN_DIR}", --duration, "${DURATION}"]
+    after: [link, vehicle, mpc, relay]
+    ready: {http: "http://127.0.0.1:9105/healthz"}
+    role: primary
+  - name: reference
+    command: [edgefly-reference-generator, --config, "${CFG}/reference_generator.yaml", --set, dds.discovery=simple,
+              --domain-id, "0", --set, "type=${TRAJECTORY}"]
+    after: [recorder]
+    ready: {http: "http://127.0.0.1:9102/healthz"}

@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# Benchmark (not a ctest): the same closed loop (circle, EDGEFLY_COMPARE_RECORD_S = 20 s recorded)
+# three ways in one session, printed side by side from each run's summary.json:
+#   bare        processes on the host: bringup/launch/loopback.launch.yaml via edgefly-launch
+#               (binaries from EDGEFLY_BARE_BIN, default build/bin); default DDS profile (SHM+UDP)
+#   docker-shm  containers/compose.yaml, ipc: host + bringup/dds/profiles.xml (SHM + UDPv4)
+#   docker-udp  containers/compose.yaml, ipc: private + bringup/dds/udp-only.xml (UDPv4 only)
+# RTT = timing.rtt_ms (relay -> MPC -> relay); MPC CPU = us/sy % of one core: per process
+# (/proc/<pid>/stat) for bare, the container's cgroup (cpu.stat) for docker. Noise between runs
+# on this 2-core machine is ~2x (docs/dev); compare ratios within one session. Writes
+# compare.json next to the runs. Needs the bare loop's default ports free (11811, 9101-9105).
+#   test/system/docker/compare_bare.sh [--skip-bare]
+# shellcheck source=test/system/docker/lib.sh
+source "$(dirname "$0")/lib.sh"
+skip_bare=0
+[ "${1:-}" = "--skip-bare" ] && skip_bare=1
+setup_project 26000 73
+ensure_engine_and_image
+dur=${EDGEFLY_COMPARE_RECORD_S:-20}
+export EDGEFLY_TRAJECTORY=circle EDGEFLY_RECORD_S=$dur WITH_MPC_CGROUP=1
+declare -a runs=()
+
+bin=${EDGEFLY_BARE_BIN:-$REPO_ROOT/build/bin}
+launch_file="$REPO_ROOT/bringup/launch/loopback.launch.yaml"
+if [ "$skip_bare" = 1 ]; then
+  log "bare run skipped (--skip-bare)"
+elif [ ! -x "$bin/edgefly-launch" ] || [ ! -f "$launch_file" ]; then
+  log "bare run skipped: $bin/edgefly-launch or $launch_file missing (build with scripts/build)"
+else
+  log "bare: edgefly-launch $launch_file (duration $dur s)"
+  t0=$(date +%s)
+  ( cd "$WORK" && timeout $((dur + 90)) "$bin/edgefly-launch" "$launch_file" --bin-dir "$bin" --color never \
+      --var RUN_NAME=bare --var DURATION="$dur" --var TRAJECTORY=circle > "$WORK/bare.log" 2>&1 ) \
+    || { tail -n 30 "$WORK/bare.log"; fail "the bare loop failed (log $WORK/bare.log)"; }
+  log "bare run done in $(( $(date +%s) - t0 )) s"
+  runs+=("bare=$WORK/runs/bare/summary.json")
+fi
+
+for mode in shm udp; do
+  if [ "$mode" = shm ]; then export EDGEFLY_IPC=host EDGEFLY_DDS_PROFILE=profiles.xml
+  else export EDGEFLY_IPC=private EDGEFLY_DDS_PROFILE=udp-only.xml; fi
+  export EDGEFLY_RUN_NAME="docker-$mode"
+  t0=$(date +%s)
+  start_loop
+  wait_recorder $((dur + 60))
+  DC_TIMEOUT=60 dc down --remove-orphans --timeout 5 >/dev/null 2>&1
+  log "docker-$mode run done in $(( $(date +%s) - t0 )) s"
+  runs+=("docker-$mode=$SUMMARY")
+done
+
+python3 - "$WORK/compare.json" "${runs[@]}" <<'PY'
+import json, sys
+out, rows = sys.argv[1], []
+for arg in sys.argv[2:]:
+    name, path = arg.split("=", 1)
+    s = json.load(open(path))
+    cpu = s.get("cpu", {})
+    # bare: the MPC process; docker: the MPC container's cgroup.
+    src = cpu.get("cgroup", {}).get("mpc") or next(
+        (v for k, v in cpu.get("processes", {}).items() if "mpc" in k), {})
+    t = s["timing"]
+    rows.append({"run": name, "rtt_median_ms": t["rtt_ms"]["median"], "rtt_p99_ms": t["rtt_ms"]["p99"],
+                 "rtt_count": t["rtt_ms"]["count"], "solve_median_ms": t["solve_ms"]["median"],
+                 "mpc_us_pct": src.get("us_pct"), "mpc_sy_pct": src.get("sy_pct"),
+                 "rms_after_ramp_m": s["tracking"]["rms_error_after_ramp_m"],
+                 "final_state": s["relay"]["final_state"], "summary": path})
+fmt = "{:<11} {:>9} {:>9} {:>7} {:>10} {:>8} {:>8} {:>9} {:>8}"
+print(fmt.format("run", "rtt_med", "rtt_p99", "n", "solve_med", "mpc_us%", "mpc_sy%", "rms_m", "final"))
+f = lambda v, d=3: "-" if v is None else ("%.*f" % (d, v) if isinstance(v, float) else str(v))
+for r in rows:
+    print(fmt.format(r["run"], f(r["rtt_median_ms"]), f(r["rtt_p99_ms"]), r["rtt_count"], f(r["solve_median_ms"]),
+                     f(r["mpc_us_pct"], 1), f(r["mpc_sy_pct"], 1), f(r["rms_after_ramp_m"]), r["final_state"]))
+json.dump(rows, open(out, "w"), indent=2)
+print("compare.json:", out)
+PY
+log "done"

@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# system.docker.compose_restart: the MPC container crashes mid-flight and Docker's restart policy
+# (restart: unless-stopped) brings it back. Flies a circle under docker compose, SIGKILLs the MPC
+# container's process EDGEFLY_RESTART_KILL_AT_S (default 12) s into the recording, and checks:
+#   the relay bridged the outage (COAST or FALLBACK in relay.states_visited) and kept the vehicle
+#   within 1 m of the reference (tracking.max_error_after_ramp_m <= 1.0); Docker restarted the
+#   container (RestartCount 1); the loop came back (relay.final_state NOMINAL) within 5 s of the
+#   kill (first NOMINAL after the kill in relay_status.csv). Prints the outage gap
+#   (relay.max_command_gap_ms), kill -> container running, kill -> healthy, kill -> NOMINAL.
+# Why not `docker kill`: Docker records it as a manual stop and never restarts the container
+# (any restart policy); a crash is the process dying on its own, here a SIGKILL from the host.
+# Removes every container it made (trap), also on failure.
+# shellcheck source=test/system/docker/lib.sh
+source "$(dirname "$0")/lib.sh"
+setup_project 25000 72
+ensure_engine_and_image
+export EDGEFLY_TRAJECTORY=circle EDGEFLY_RUN_NAME=restart EDGEFLY_RECORD_S=${EDGEFLY_RESTART_RECORD_S:-30}
+kill_at=${EDGEFLY_RESTART_KILL_AT_S:-12}
+start_loop
+rec_started=$(docker inspect -f '{{.State.StartedAt}}' "$(cid_of recorder)")
+mpc=$(cid_of mpc)
+[ "$(docker inspect -f '{{.HostConfig.RestartPolicy.Name}}' "$mpc")" = unless-stopped ] || fail "the MPC container's restart policy is not unless-stopped"
+# Sleep until kill_at s after the recorder's start.
+python3 - "$rec_started" "$kill_at" <<'PY' | { read -r s; sleep "$s"; }
+import sys, datetime, time
+t = datetime.datetime.fromisoformat(sys.argv[1][:26].rstrip("Z") + "+00:00").timestamp()
+print(max(0.0, t + float(sys.argv[2]) - time.time()))
+PY
+pid=$(docker inspect -f '{{.State.Pid}}' "$mpc")
+[ "$(docker inspect -f '{{.State.Health.Status}}' "$mpc")" = healthy ] || fail "MPC not healthy before the kill"
+kill_ns=$(date +%s%N)
+kill -KILL "$pid"
+log "killed the MPC container's process (pid $pid) with SIGKILL"
+t_running="" t_healthy=""
+deadline=$(( $(date +%s) + 30 ))
+while [ -z "$t_healthy" ] && [ "$(date +%s)" -lt "$deadline" ]; do
+  read -r restarts running health < <(docker inspect -f '{{.RestartCount}} {{.State.Running}} {{.State.Health.Status}}' "$mpc")
+  now=$(date +%s%N)
+  if [ "$restarts" -ge 1 ] && [ "$running" = true ]; then
+    [ -n "$t_running" ] || t_running=$now
+    [ "$health" = healthy ] && t_healthy=$now
+  fi
+  sleep 0.1
+done
+ms() { [ -n "$1" ] && echo $(( ($1 - kill_ns) / 1000000 )) || echo never; }
+log "kill -> container running again: $(ms "$t_running") ms, -> healthy: $(ms "$t_healthy") ms"
+[ -n "$t_healthy" ] || fail "the MPC container was not restarted and healthy within 30 s (RestartCount $(docker inspect -f '{{.RestartCount}}' "$mpc"))"
+wait_recorder $((EDGEFLY_RECORD_S + 60))
+
+# kill -> first non-NOMINAL and -> first NOMINAL after it, on the recorder's clock (t_s = stamp -
+# t0; t0 from odometry.csv's t_s/stamp_ns pair; same host CLOCK_REALTIME as date +%s%N).
+read -r t_detect_ms t_nominal_ms seq < <(python3 - "$EDGEFLY_RUNS_DIR/$EDGEFLY_RUN_NAME" "$kill_ns" <<'PY'
+import csv, sys
+run, kill_ns = sys.argv[1], int(sys.argv[2])
+with open(run + "/odometry.csv") as f:
+    r = csv.reader(f); next(r); row = next(r)
+t0_ns = int(row[1]) - float(row[0]) * 1e9
+kill_s = (kill_ns - t0_ns) / 1e9
+detect = nominal = None
+seq = []
+with open(run + "/relay_status.csv") as f:
+    for row in csv.DictReader(f):
+        t, st = float(row["t_s"]), row["state"]
+        if t < kill_s:
+            continue
+        if not seq or seq[-1] != st:
+            seq.append(st)
+        if detect is None and st != "NOMINAL":
+            detect = t
+        elif detect is not None and nominal is None and st == "NOMINAL":
+            nominal = t
+f = lambda v: "never" if v is None else "%d" % round((v - kill_s) * 1000)
+print(f(detect), f(nominal), "->".join(seq))
+PY
+)
+echo "     rtt_ms median $(j timing.rtt_ms.median), states_visited $(j relay.states_visited), relay states after the kill: $seq"
+echo "     kill -> relay left NOMINAL: $t_detect_ms ms; kill -> NOMINAL again: $t_nominal_ms ms; kill -> MPC healthy: $(ms "$t_healthy") ms"
+echo "     outage gap relay.max_command_gap_ms = $(j relay.max_command_gap_ms)"
+visited=$(j relay.states_visited)
+if grep -qE '"(COAST|FALLBACK)"' <<<"$visited"; then echo "ok   relay.states_visited has COAST/FALLBACK: $visited"
+else echo "FAIL relay.states_visited = $visited (want COAST or FALLBACK)"; CHECK_FAILED=1; fi
+check tracking.max_error_after_ramp_m "$(j tracking.max_error_after_ramp_m)" '<=' 1.0
+check RestartCount "$(docker inspect -f '{{.RestartCount}}' "$mpc")" '>=' 1
+if [ "$t_nominal_ms" = never ]; then echo "FAIL the relay never returned to NOMINAL after the kill"; CHECK_FAILED=1
+else check recovery_kill_to_nominal_ms "$t_nominal_ms" '<=' 5000; fi
+check recovery_kill_to_healthy_ms "$(ms "$t_healthy")" '<=' 5000
+final=$(j relay.final_state)
+if [ "$final" = NOMINAL ]; then echo "ok   relay.final_state = NOMINAL"; else echo "FAIL relay.final_state = $final (want NOMINAL)"; CHECK_FAILED=1; fi
+[ "$CHECK_FAILED" = 0 ] || fail "recovery from the MPC crash not as required (numbers above)"
+log "PASS"

@@ -1,0 +1,180 @@
+# shellcheck shell=bash
+# Shared by the docker compose system tests (sourced): engine + image set-up, an isolated compose
+# project (own project name, DDS domain, ports and run folder, so parallel runs and other
+# engineers' processes on this host do not meet), health waits, cleanup of every container the
+# project made (trap, also on failure), and summary.json reading. Never creates Docker networks:
+# every service uses host networking.
+# Env: EDGEFLY_DOCKER_SKIP_BUILD=1 (use the existing image, do not run containers/build-images),
+#      EDGEFLY_DOCKER_BUILD_TIMEOUT (s, default 3600), EDGEFLY_DOCKER_RUNS (parent of run folders,
+#      default /tmp).
+set -euo pipefail
+DOCKER_TEST_DIR=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+REPO_ROOT=$(cd "$DOCKER_TEST_DIR/../../.." && pwd)
+COMPOSE_FILE="$REPO_ROOT/containers/compose.yaml"
+ENV_FILE="$REPO_ROOT/containers/edgefly.env"
+TEST_NAME=$(basename "$0" .sh)
+T_START=$(date +%s)
+
+log() { echo "$TEST_NAME: $*"; }
+fail() { echo "$TEST_NAME: FAIL $*"; exit 1; }
+elapsed() { echo $(( $(date +%s) - T_START )); }
+
+# docker-compose 1.29 (Debian) or the v2 plugin, whichever exists.
+if command -v docker-compose >/dev/null 2>&1; then COMPOSE_BIN=(docker-compose)
+elif docker compose version >/dev/null 2>&1; then COMPOSE_BIN=(docker compose)
+else echo "$TEST_NAME: FAIL neither docker-compose nor 'docker compose' found (scripts/setup --docker)"; exit 1; fi
+
+# The image tag: the value compose uses (edgefly.env), which must be CMakeLists' version.
+image_from_env() { sed -n 's/^EDGEFLY_IMAGE=//p' "$ENV_FILE"; }
+
+ensure_engine_and_image() {
+  command -v docker >/dev/null 2>&1 || fail "docker is not installed (scripts/setup --docker)"
+  timeout 60 "$REPO_ROOT/scripts/start-docker" >/dev/null || fail "no Docker engine (scripts/start-docker failed)"
+  local image; image=$(image_from_env)
+  local version; version=$(sed -n 's/^project(edgefly VERSION \([0-9][0-9.]*\).*/\1/p' "$REPO_ROOT/CMakeLists.txt")
+  [ "$image" = "edgefly/edgefly:$version" ] || fail "containers/edgefly.env has EDGEFLY_IMAGE=$image but CMakeLists.txt's version is $version"
+  if [ "${EDGEFLY_DOCKER_SKIP_BUILD:-0}" = 1 ] && docker image inspect "$image" >/dev/null 2>&1; then
+    log "using the existing image $image (EDGEFLY_DOCKER_SKIP_BUILD=1)"
+  else
+    local t0; t0=$(date +%s)
+    log "building $image (containers/build-images; layers cached when the sources did not change)"
+    timeout "${EDGEFLY_DOCKER_BUILD_TIMEOUT:-3600}" "$REPO_ROOT/containers/build-images" > "$WORK/build.log" 2>&1 \
+      || { tail -n 30 "$WORK/build.log"; fail "containers/build-images failed (log above)"; }
+    log "image ready in $(( $(date +%s) - t0 )) s ($(tail -n 1 "$WORK/build.log"))"
+  fi
+}
+
+# setup_project PORT_BASE DOMAIN_ID: an isolated project; exports the compose variables.
+setup_project() {
+  local base=$1
+  PROJECT="edgefly-${TEST_NAME//_/-}-$$"
+  WORK=$(mktemp -d "${EDGEFLY_DOCKER_RUNS:-/tmp}/edgefly-$TEST_NAME.XXXXXX")
+  # Written by the containers' uid 10001.
+  chmod 0777 "$WORK"
+  mkdir -p "$WORK/runs" && chmod 0777 "$WORK/runs"
+  export EDGEFLY_DOMAIN_ID=$2
+  export EDGEFLY_DISCOVERY_PORT=$((base + 811))
+  export ROS_DISCOVERY_SERVER="127.0.0.1:$EDGEFLY_DISCOVERY_PORT"
+  export EDGEFLY_STATE_PUBLISHER_PORT=$((base + 101)) EDGEFLY_REFERENCE_PORT=$((base + 102))
+  export EDGEFLY_MPC_PORT=$((base + 103)) EDGEFLY_RELAY_PORT=$((base + 104)) EDGEFLY_RECORDER_PORT=$((base + 105))
+  export EDGEFLY_RUNS_DIR="$WORK/runs" EDGEFLY_BRINGUP_DIR="$REPO_ROOT/bringup"
+  local p
+  for p in $((base + 101)) $((base + 102)) $((base + 103)) $((base + 104)) $((base + 105)); do
+    if (exec 3<>"/dev/tcp/127.0.0.1/$p") 2>/dev/null; then fail "port $p already answers on this host (another run?)"; fi
+  done
+  if grep -q "$(printf ':%04X ' "$EDGEFLY_DISCOVERY_PORT")" /proc/net/udp 2>/dev/null; then
+    fail "UDP port $EDGEFLY_DISCOVERY_PORT is already bound on this host"
+  fi
+  trap cleanup EXIT
+  trap 'echo "$TEST_NAME: interrupted"; exit 130' INT TERM
+}
+
+dc() {
+  timeout "${DC_TIMEOUT:-180}" "${COMPOSE_BIN[@]}" -p "$PROJECT" --env-file "$ENV_FILE" -f "$COMPOSE_FILE" \
+    --profile sim --profile record "$@"
+}
+
+show_logs() {
+  local s
+  for s in discovery mpc state-publisher command-relay reference-generator recorder; do
+    echo "--- $s (last 15 lines)"; dc logs --no-color --tail 15 "$s" 2>&1 | tail -n 15 || true
+  done
+}
+
+cleanup() {
+  local rc=$?
+  trap - EXIT
+  if [ -n "${PROJECT:-}" ]; then
+    [ "$rc" -ne 0 ] && show_logs
+    DC_TIMEOUT=60 dc down --remove-orphans --timeout 5 >/dev/null 2>&1 || true
+    # Backstop: anything still labelled with the project (e.g. compose itself timed out).
+    local ids; ids=$(docker ps -aq --filter "label=com.docker.compose.project=$PROJECT" 2>/dev/null || true)
+    # shellcheck disable=SC2086
+    [ -z "$ids" ] || docker rm -f $ids >/dev/null 2>&1 || true
+    local left; left=$(docker ps -aq --filter "label=com.docker.compose.project=$PROJECT" | wc -l)
+    log "cleaned up project $PROJECT ($left container(s) left); run folder $WORK"
+  fi
+  log "wall time $(elapsed) s, exit $rc"
+  exit "$rc"
+}
+
+cid_of() { docker ps -aq --filter "label=com.docker.compose.project=$PROJECT" --filter "label=com.docker.compose.service=$1" | head -n 1; }
+health_of() { docker inspect -f '{{if .State.Health}}{{.State.Health.Status}}{{else}}none{{end}}' "$1" 2>/dev/null || echo gone; }
+
+# wait_healthy TIMEOUT_S SERVICE...
+wait_healthy() {
+  local budget=$1; shift
+  local deadline=$(( $(date +%s) + budget )) s cid
+  for s in "$@"; do
+    while :; do
+      cid=$(cid_of "$s")
+      if [ -n "$cid" ]; then
+        [ "$(health_of "$cid")" = healthy ] && break
+        [ "$(docker inspect -f '{{.State.Running}}' "$cid")" = true ] \
+          || fail "$s exited (code $(docker inspect -f '{{.State.ExitCode}}' "$cid"))"
+      fi
+      [ "$(date +%s)" -lt "$deadline" ] || fail "$s not healthy within $budget s"
+      sleep 0.3
+    done
+    log "ok   $s healthy"
+  done
+}
+
+# The cgroup v2 folder of a container's main process on the host (systemd or cgroupfs driver,
+# pure v2 or the hybrid layout where v2 is mounted at /sys/fs/cgroup/unified).
+cgroup_of() {
+  local pid; pid=$(docker inspect -f '{{.State.Pid}}' "$1")
+  local rel; rel=$(sed -n 's/^0:://p' "/proc/$pid/cgroup")
+  local mnt=/sys/fs/cgroup
+  [ -f /sys/fs/cgroup/unified/cgroup.controllers ] && mnt=/sys/fs/cgroup/unified
+  [ -n "$rel" ] && [ -f "$mnt$rel/cpu.stat" ] || return 1
+  echo "$mnt$rel"
+}
+
+# Starts the loop: edge (discovery, MPC) and robot (vehicle, relay) healthy, then the recorder,
+# then the reference generator (so the recorder sees the ramp from its start).
+start_loop() {
+  log "up: discovery mpc state-publisher command-relay (project $PROJECT, domain $EDGEFLY_DOMAIN_ID, discovery :$EDGEFLY_DISCOVERY_PORT)"
+  dc up -d discovery mpc state-publisher command-relay > "$WORK/up.log" 2>&1 || { cat "$WORK/up.log"; fail "docker-compose up failed"; }
+  wait_healthy 90 discovery mpc state-publisher command-relay
+  if [ -n "${WITH_MPC_CGROUP:-}" ]; then
+    local cg; cg=$(cgroup_of "$(cid_of mpc)") || fail "no cgroup v2 cpu.stat for the MPC container"
+    export EDGEFLY_RECORDER_CPU_CGROUPS="mpc=/host$cg"
+    log "MPC cgroup: $cg"
+  fi
+  dc up -d --no-deps recorder >> "$WORK/up.log" 2>&1 || { cat "$WORK/up.log"; fail "recorder did not start"; }
+  wait_healthy 60 recorder
+  dc up -d --no-deps reference-generator >> "$WORK/up.log" 2>&1 || { cat "$WORK/up.log"; fail "reference generator did not start"; }
+  wait_healthy 60 reference-generator
+}
+
+# wait_recorder TIMEOUT_S: waits for the recorder to end by itself; prints the summary path.
+wait_recorder() {
+  local cid; cid=$(cid_of recorder)
+  local code; code=$(timeout "$1" docker wait "$cid") || fail "recorder still running after $1 s"
+  [ "$code" = 0 ] || { docker logs --tail 20 "$cid"; fail "recorder exited with $code"; }
+  SUMMARY="$EDGEFLY_RUNS_DIR/$EDGEFLY_RUN_NAME/summary.json"
+  [ -f "$SUMMARY" ] || fail "no $SUMMARY"
+  log "summary: $SUMMARY"
+}
+
+# jq-like read of summary.json: j 'timing.rtt_ms.median'
+j() {
+  python3 - "$SUMMARY" "$1" <<'PY'
+import json, sys
+v = json.load(open(sys.argv[1]))
+for k in sys.argv[2].split("."):
+    v = v[k] if isinstance(v, dict) else v[int(k)]
+print(json.dumps(v) if isinstance(v, (list, dict)) else v)
+PY
+}
+
+# check NAME VALUE OP BOUND: numeric assertion that prints the number either way.
+CHECK_FAILED=0
+check() {
+  if python3 -c "import sys; a=float(sys.argv[1]); b=float(sys.argv[3]); sys.exit(0 if {'<':a<b,'<=':a<=b,'>':a>b,'>=':a>=b}[sys.argv[2]] else 1)" "$2" "$3" "$4"; then
+    echo "ok   $1 = $2 ($3 $4)"
+  else
+    echo "FAIL $1 = $2 (want $3 $4)"; CHECK_FAILED=1
+  fi
+}

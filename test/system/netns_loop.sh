@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# System test (issue: two hosts): robot and edge in two network namespaces joined by a veth pair
+# (addresses only inside them), discovery through the server's address; flies the circle 25 s and
+# asserts a complete timing chain, RTT p99 under 10 ms, RMS error <= 0.10 m, relay ends NOMINAL and never reaches FALLBACK/LAND (a brief COAST under machine load is allowed).
+set -euo pipefail
+root=$(cd "$(dirname "$0")/../.." && pwd)
+bin="${EDGEFLY_BIN:-$root/build/bin}"
+if ! ip netns add "efprobe$$" 2>/dev/null; then
+  echo "netns_loop: SKIPPED: 'ip netns add' is not permitted here (needs root / CAP_SYS_ADMIN)"; exit 0
+fi
+ip netns del "efprobe$$"
+robot="ef-robot-$$" edge="ef-edge-$$" run="netns-loop-$$"
+cleanup() {
+  ip netns pids "$robot" 2>/dev/null | xargs -r kill -9 2>/dev/null || true
+  ip netns pids "$edge" 2>/dev/null | xargs -r kill -9 2>/dev/null || true
+  ip netns del "$robot" 2>/dev/null || true
+  ip netns del "$edge" 2>/dev/null || true
+}
+trap cleanup EXIT
+ip netns add "$robot"; ip netns add "$edge"
+ip link add "efr$$" type veth peer name "efe$$"
+ip link set "efr$$" netns "$robot"; ip link set "efe$$" netns "$edge"
+ip -n "$edge" addr add 10.213.7.1/24 dev "efe$$"; ip -n "$robot" addr add 10.213.7.2/24 dev "efr$$"
+for ns in "$robot" "$edge"; do ip -n "$ns" link set lo up; done
+ip -n "$edge" link set "efe$$" up; ip -n "$robot" link set "efr$$" up
+# Multicast (SPDP fallback) needs a route on the veth.
+ip -n "$edge" route add 224.0.0.0/4 dev "efe$$"; ip -n "$robot" route add 224.0.0.0/4 dev "efr$$"
+cd "$root"
+PATH="$bin:$PATH" timeout 120 edgefly-launch bringup/launch/netns.launch.yaml --color never \
+  --var NS_ROBOT="$robot" --var NS_EDGE="$edge" --var RUN_NAME="$run" --var DURATION=25
+python3 "$root/test/tools/check_run.py" "runs/$run" --rms-max 0.10 --rtt-p99-max 10 --chain-min 0.99 \
+  --final-state NOMINAL --states-exclude FALLBACK,LAND
