@@ -7,9 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#ifdef EDGEFLY_MPC_TRACE
-#include <cstdio>
-#endif
 
 namespace edgefly::mpc {
 namespace {
@@ -165,9 +162,9 @@ bool RiccatiSolver::riccati_pass(const ProblemData& data) {
     // Products of these sizes (8x8x8) would go through Eigen's general GEMM; coefficient-based
     // lazy products are several times faster here.
     const StateVec g = Pxx.lazyProduct(s.d) + px;
-    const StateMat PA = Pxx.lazyProduct(s.A);
+    const StateMat PA = times_A<kNx>(Pxx, s.A);
     const Mat83 PB = Pxx * s.B;
-    Mat38 Qux = s.B.transpose() * PA + Pxw.transpose() * s.A;
+    Mat38 Qux = s.B.transpose() * PA + times_A<kNu>(Pxw.transpose(), s.A);
     Qux.block<1, 2>(kThrust, kRoll) += s.L_ta.transpose();
     Mat33 Quu = s.B.transpose() * PB;
     Quu += s.B.transpose() * Pxw + Pxw.transpose() * s.B + Pww;
@@ -205,7 +202,7 @@ bool RiccatiSolver::riccati_pass(const ProblemData& data) {
     if (k == 0) break;  // dz_0 = 0: V_0 is not needed
 
     // V_k under the policy (general form, valid for any affine policy).
-    StateMat Qxx = s.A.transpose().lazyProduct(PA);
+    StateMat Qxx = A_transpose_times<kNx>(s.A, PA);
     Qxx.diagonal() += Wx;
     Qxx.block<2, 2>(kRoll, kRoll) += s.H_att;
     const StateVec qx = s.A.transpose().lazyProduct(g) + Wx.cwiseProduct(x_[idx(k)] - data.x_ref[idx(k)]);
@@ -235,7 +232,8 @@ bool RiccatiSolver::riccati_pass(const ProblemData& data) {
     for (int i = 0; i < kNu; ++i)  // exact bound values (no rounding through the solve)
       if (act[static_cast<std::size_t>(i)] != 0)
         s.du[i] = (act[static_cast<std::size_t>(i)] < 0 ? data.u_min[i] : data.u_max[i]) - u_[idx(k)][i];
-    dx = s.A.lazyProduct(dx) + s.B.lazyProduct(s.du) + s.d;
+    const StateVec dx_next = s.A.lazyProduct(dx) + s.B.lazyProduct(s.du) + s.d;  // lazy: no aliasing
+    dx = dx_next;
     dw = s.du;
   }
   const StateVec dx_n = dx;
@@ -254,7 +252,8 @@ bool RiccatiSolver::riccati_pass(const ProblemData& data) {
     if (k >= 1) {
       StateVec gx = Wx.cwiseProduct(x_[idx(k)] + s.dx - data.x_ref[idx(k)]);
       gx.segment<2>(kRoll) += s.H_att * s.dx.segment<2>(kRoll) + s.L_ta * s.du[kThrust];
-      lam = gx + s.A.transpose().lazyProduct(lam);
+      const StateVec lam_k = gx + s.A.transpose().lazyProduct(lam);  // lazy: no aliasing
+      lam = lam_k;
     }
   }
   return positive_definite;
@@ -388,10 +387,6 @@ SolveStats RiccatiSolver::solve(const ProblemData& data) {
     l1 = l1_try;
     dmax = dmax_try;
 
-#ifdef EDGEFLY_MPC_TRACE
-    std::fprintf(stderr, "it %d qp_ok %d qp_passes %d alpha %g step %g cost %g defect %g slope %g nu %g\n", iter,
-                 qp_ok, stats.qp_iterations, alpha, step_max, cost, dmax, slope, nu);
-#endif
     if (qp_ok && alpha * step_max < tolerance_ && dmax < tolerance_) {
       stats.converged = true;
       break;

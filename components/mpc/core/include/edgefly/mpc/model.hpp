@@ -137,4 +137,38 @@ struct Model {
   }
 };
 
+// Products with the step Jacobian A that use its structure: A's only nonzeros are the diagonal,
+// A(p_i, v_i) and A(v_i, phi), A(v_i, theta) (see step_jacobians). About 5x fewer flops than a dense
+// 8x8x8 product in the Riccati recursion; tested against the dense products.
+
+/// P * A for any 8-row-compatible P (n x 8).
+template <int Rows>
+Eigen::Matrix<double, Rows, kNx> times_A(const Eigen::Matrix<double, Rows, kNx>& P, const StateMat& A) {
+  Eigen::Matrix<double, Rows, kNx> out;
+  for (int i = 0; i < 3; ++i) {
+    out.col(kPx + i) = A(kPx + i, kPx + i) * P.col(kPx + i);
+    out.col(kVx + i) = A(kPx + i, kVx + i) * P.col(kPx + i) + A(kVx + i, kVx + i) * P.col(kVx + i);
+  }
+  out.col(kRoll) = A(kRoll, kRoll) * P.col(kRoll) + A(kVx, kRoll) * P.col(kVx) + A(kVy, kRoll) * P.col(kVy) +
+                   A(kVz, kRoll) * P.col(kVz);
+  out.col(kPitch) = A(kPitch, kPitch) * P.col(kPitch) + A(kVx, kPitch) * P.col(kVx) +
+                    A(kVy, kPitch) * P.col(kVy) + A(kVz, kPitch) * P.col(kVz);
+  return out;
+}
+
+/// A' * M for M (8 x Cols).
+template <int Cols>
+Eigen::Matrix<double, kNx, Cols> A_transpose_times(const StateMat& A, const Eigen::Matrix<double, kNx, Cols>& M) {
+  Eigen::Matrix<double, kNx, Cols> out;
+  for (int i = 0; i < 3; ++i) {
+    out.row(kPx + i) = A(kPx + i, kPx + i) * M.row(kPx + i);
+    out.row(kVx + i) = A(kPx + i, kVx + i) * M.row(kPx + i) + A(kVx + i, kVx + i) * M.row(kVx + i);
+  }
+  out.row(kRoll) = A(kRoll, kRoll) * M.row(kRoll) + A(kVx, kRoll) * M.row(kVx) + A(kVy, kRoll) * M.row(kVy) +
+                   A(kVz, kRoll) * M.row(kVz);
+  out.row(kPitch) = A(kPitch, kPitch) * M.row(kPitch) + A(kVx, kPitch) * M.row(kVx) +
+                    A(kVy, kPitch) * M.row(kVy) + A(kVz, kPitch) * M.row(kVz);
+  return out;
+}
+
 }  // namespace edgefly::mpc
