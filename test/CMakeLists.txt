@@ -1,6 +1,7 @@
 # ctest labels: unit (core libraries, no DDS), integration (processes over real DDS on loopback),
 # system (network namespaces, docker compose, helm render).
 include(GoogleTest)
+add_subdirectory(tools/fake_mpc)
 foreach(dir IN ITEMS unit integration system)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})

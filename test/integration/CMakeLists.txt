@@ -14,7 +14,7 @@ add_dependencies(edgefly_roundtrip_test edgefly-msg-echo)
 gtest_discover_tests(edgefly_roundtrip_test PROPERTIES LABELS integration TIMEOUT 120 DISCOVERY_TIMEOUT 30)
 
 # The closed loop through the launcher (real processes, real DDS, discovery server on loopback).
-foreach(mode IN ITEMS circle failsafe)
+foreach(mode IN ITEMS circle failsafe robot)
   add_test(NAME integration.closed_loop.${mode} COMMAND bash ${PROJECT_SOURCE_DIR}/test/integration/closed_loop.sh ${mode})
   set_tests_properties(integration.closed_loop.${mode} PROPERTIES LABELS integration TIMEOUT 200 RUN_SERIAL TRUE
     ENVIRONMENT "EDGEFLY_BIN=${PROJECT_BINARY_DIR}/bin")

@@ -4,10 +4,11 @@
 #                            complete timing chain, relay NOMINAL throughout
 #   closed_loop.sh failsafe  hover at 2 m, then the MPC hangs (SIGSTOP): the relay must go
 #                            COAST -> FALLBACK -> LAND and land within 1 m horizontal drift
+#   closed_loop.sh robot     the robot side fed by the test-only fake MPC (see the case below)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 bin="${EDGEFLY_BIN:-$root/build/bin}"
-mode="${1:?usage: closed_loop.sh circle|failsafe}"
+mode="${1:?usage: closed_loop.sh circle|failsafe|robot}"
 run="it-$mode-$$"
 cd "$root"
 export PATH="$bin:$PATH"
@@ -25,6 +26,29 @@ case "$mode" in
     timeout 150 edgefly-launch bringup/launch/fault.launch.yaml --color never \
       --var TRAJECTORY=hover --var FAULT_AT=10 --var DURATION=24 --var RUN_NAME="$run" --var DS_PORT=11912
     python3 test/tools/check_run.py "runs/$run" --states-include NOMINAL,COAST,FALLBACK,LAND --landed --drift-max 1.0
+    ;;
+  robot)
+    # Robot side alone, fed by the test-only fake MPC: hold 2 m within 5 cm, then the fake MPC falls
+    # silent at 14 s: COAST -> FALLBACK -> LAND within the configured times, landing within 1 m drift.
+    timeout 150 edgefly-launch bringup/launch/robot-fake-mpc.launch.yaml --color never \
+      --var SILENT_AFTER=14 --var DURATION=26 --var RUN_NAME="$run" --var DS_PORT=11913
+    python3 test/tools/check_run.py "runs/$run" --states-include NOMINAL,COAST,FALLBACK,LAND --landed --drift-max 1.0
+    python3 - "runs/$run" <<'PY'
+import csv, sys
+run = sys.argv[1]
+odom = list(csv.DictReader(open(f"{run}/odometry.csv")))
+status = list(csv.DictReader(open(f"{run}/relay_status.csv")))
+t_coast = next(float(r["t_s"]) for r in status if r["state"] == "COAST")
+t_fb = next(float(r["t_s"]) for r in status if r["state"] == "FALLBACK")
+t_land = next(float(r["t_s"]) for r in status if r["state"] == "LAND")
+t0 = float(odom[0]["t_s"])
+hold = [abs(float(r["z_m"]) - 2.0) for r in odom if t0 + 8.0 <= float(r["t_s"]) < t_coast]
+worst = max(hold)
+ok = worst <= 0.05 and 0.0 < t_fb - t_coast <= 0.6 and 2.5 <= t_land - t_fb <= 3.6
+print(f"  {'ok  ' if worst <= 0.05 else 'FAIL'} hover altitude error before the fault: {worst:.4f} m (<= 0.05, {len(hold)} samples)")
+print(f"  COAST -> FALLBACK after {t_fb - t_coast:.2f} s (coast_max 0.5 s), FALLBACK -> LAND after {t_land - t_fb:.2f} s (fallback_timeout 3 s)")
+sys.exit(0 if ok else 1)
+PY
     ;;
   *) echo "closed_loop.sh: unknown mode '$mode'" >&2; exit 2 ;;
 esac
