@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 
 namespace {
 struct Config {
@@ -34,7 +35,16 @@ int main(int argc, char** argv) {
       argc, argv, {"edgefly-fake-mpc", "TEST ONLY: sends PD hover plans in place of the MPC", "mpc"},
       [&](edgefly::params::Table& t, CLI::App&) { config.bind(t); },
       [&](edgefly::app::Context& ctx) {
-        using namespace edgefly;
+        namespace dds = edgefly::dds;
+        namespace convert = edgefly::convert;
+        namespace msg = edgefly::msg;
+        using edgefly::OdometrySample;
+        using edgefly::TimeNs;
+        using edgefly::kGravity_mps2;
+        using edgefly::now_wall_ns;
+        using edgefly::host_id;
+        using edgefly::euler_zyx_rad;
+        namespace metrics = edgefly::metrics;
         dds::Writer<msg::MpcCommand, msg::MpcCommandPubSubType> writer(ctx.participant(), ctx.topic("mpc/command"),
                                                                        dds::Qos::command());
         msg::MpcCommand cmd;
