@@ -2,6 +2,7 @@
 # system (network namespaces, docker compose, helm render).
 include(GoogleTest)
 add_subdirectory(tools/fake_mpc)
+add_subdirectory(tools/udp_pingpong)
 foreach(dir IN ITEMS unit integration system)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})

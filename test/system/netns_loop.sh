@@ -9,7 +9,8 @@ if ! ip netns add "efprobe$$" 2>/dev/null; then
   echo "netns_loop: SKIPPED: 'ip netns add' is not permitted here (needs root / CAP_SYS_ADMIN)"; exit 0
 fi
 ip netns del "efprobe$$"
-robot="ef-robot-$$" edge="ef-edge-$$" run="netns-loop-$$"
+robot="ef-robot-$$" edge="ef-edge-$$" run="${NETNS_RUN:-netns-loop-$$}"
+duration="${NETNS_DURATION:-25}" trajectory="${NETNS_TRAJECTORY:-circle}"
 cleanup() {
   ip netns pids "$robot" 2>/dev/null | xargs -r kill -9 2>/dev/null || true
   ip netns pids "$edge" 2>/dev/null | xargs -r kill -9 2>/dev/null || true
@@ -26,7 +27,9 @@ ip -n "$edge" link set "efe$$" up; ip -n "$robot" link set "efr$$" up
 # Multicast (SPDP fallback) needs a route on the veth.
 ip -n "$edge" route add 224.0.0.0/4 dev "efe$$"; ip -n "$robot" route add 224.0.0.0/4 dev "efr$$"
 cd "$root"
-PATH="$bin:$PATH" timeout 120 edgefly-launch bringup/launch/netns.launch.yaml --color never \
-  --var NS_ROBOT="$robot" --var NS_EDGE="$edge" --var RUN_NAME="$run" --var DURATION=25
+PATH="$bin:$PATH" timeout $(( duration + 90 )) edgefly-launch bringup/launch/netns.launch.yaml --color never \
+  --var NS_ROBOT="$robot" --var NS_EDGE="$edge" --var RUN_NAME="$run" --var DURATION="$duration" \
+  --var TRAJECTORY="$trajectory"
+[ "${NETNS_NO_CHECK:-0}" = 1 ] && exit 0
 python3 "$root/test/tools/check_run.py" "runs/$run" --rms-max 0.10 --rtt-p99-max 10 --chain-min 0.99 \
   --final-state NOMINAL --states-exclude FALLBACK,LAND

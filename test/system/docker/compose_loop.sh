@@ -15,7 +15,7 @@ export EDGEFLY_TRAJECTORY=circle EDGEFLY_RUN_NAME=loop EDGEFLY_RECORD_S=${EDGEFL
 start_loop
 wait_recorder $((EDGEFLY_RECORD_S + 60))
 
-log "transport: ${EDGEFLY_DDS_PROFILE:-env file} ipc ${EDGEFLY_IPC:-env file}"
+log "transport: ipc $EDGEFLY_IPC, DDS profile $EDGEFLY_DDS_PROFILE"
 echo "     rtt_ms median $(j timing.rtt_ms.median) p99 $(j timing.rtt_ms.p99) (n=$(j timing.rtt_ms.count)), solve_ms median $(j timing.solve_ms.median)"
 echo "     states_visited $(j relay.states_visited), max_command_gap_ms $(j relay.max_command_gap_ms)"
 check relay.accepted "$(j relay.accepted)" '>' 0

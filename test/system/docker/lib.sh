@@ -6,7 +6,7 @@
 # every service uses host networking.
 # Env: EDGEFLY_DOCKER_SKIP_BUILD=1 (use the existing image, do not run containers/build-images),
 #      EDGEFLY_DOCKER_BUILD_TIMEOUT (s, default 3600), EDGEFLY_DOCKER_RUNS (parent of run folders,
-#      default /tmp).
+#      default /tmp), EDGEFLY_IMAGE (a stand-in image, only to check this harness; never built).
 set -euo pipefail
 DOCKER_TEST_DIR=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 REPO_ROOT=$(cd "$DOCKER_TEST_DIR/../../.." && pwd)
@@ -15,7 +15,7 @@ ENV_FILE="$REPO_ROOT/containers/edgefly.env"
 TEST_NAME=$(basename "$0" .sh)
 T_START=$(date +%s)
 
-log() { echo "$TEST_NAME: $*"; }
+log() { echo "$TEST_NAME: [$(( $(date +%s) - T_START )) s] $*"; }
 fail() { echo "$TEST_NAME: FAIL $*"; exit 1; }
 elapsed() { echo $(( $(date +%s) - T_START )); }
 
@@ -33,6 +33,12 @@ ensure_engine_and_image() {
   local image; image=$(image_from_env)
   local version; version=$(sed -n 's/^project(edgefly VERSION \([0-9][0-9.]*\).*/\1/p' "$REPO_ROOT/CMakeLists.txt")
   [ "$image" = "edgefly/edgefly:$version" ] || fail "containers/edgefly.env has EDGEFLY_IMAGE=$image but CMakeLists.txt's version is $version"
+  # A stand-in image (only for checking this harness) is never built.
+  if [ -n "${EDGEFLY_IMAGE:-}" ] && [ "$EDGEFLY_IMAGE" != "$image" ]; then
+    docker image inspect "$EDGEFLY_IMAGE" >/dev/null 2>&1 || fail "stand-in image $EDGEFLY_IMAGE is missing"
+    log "using the stand-in image $EDGEFLY_IMAGE (EDGEFLY_IMAGE)"
+    return 0
+  fi
   if [ "${EDGEFLY_DOCKER_SKIP_BUILD:-0}" = 1 ] && docker image inspect "$image" >/dev/null 2>&1; then
     log "using the existing image $image (EDGEFLY_DOCKER_SKIP_BUILD=1)"
   else
@@ -58,6 +64,9 @@ setup_project() {
   export EDGEFLY_STATE_PUBLISHER_PORT=$((base + 101)) EDGEFLY_REFERENCE_PORT=$((base + 102))
   export EDGEFLY_MPC_PORT=$((base + 103)) EDGEFLY_RELAY_PORT=$((base + 104)) EDGEFLY_RECORDER_PORT=$((base + 105))
   export EDGEFLY_RUNS_DIR="$WORK/runs" EDGEFLY_BRINGUP_DIR="$REPO_ROOT/bringup"
+  # The transport: the env file's unless the caller exported one.
+  : "${EDGEFLY_IPC:=$(sed -n 's/^EDGEFLY_IPC=//p' "$ENV_FILE")}" "${EDGEFLY_DDS_PROFILE:=$(sed -n 's/^EDGEFLY_DDS_PROFILE=//p' "$ENV_FILE")}"
+  export EDGEFLY_IPC EDGEFLY_DDS_PROFILE
   local p
   for p in $((base + 101)) $((base + 102)) $((base + 103)) $((base + 104)) $((base + 105)); do
     if (exec 3<>"/dev/tcp/127.0.0.1/$p") 2>/dev/null; then fail "port $p already answers on this host (another run?)"; fi
