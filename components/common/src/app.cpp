@@ -1,5 +1,6 @@
 #include "edgefly/common/app.hpp"
 
+#include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 
 #include <csignal>

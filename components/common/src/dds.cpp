@@ -1,11 +1,14 @@
 // Participant factory and QoS mapping (see dds.hpp).
 #include "edgefly/common/dds.hpp"
 
+#include "edgefly/common/security.hpp"
+
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 
@@ -27,7 +30,9 @@ void ParticipantOptions::bind(params::Table& t) {
         {"auto", "simple", "client", "super_client"});
   t.add("dds.discovery_servers", &discovery_servers,
         "Fast DDS discovery servers 'host:port;host:port' (position = server id, as ROS_DISCOVERY_SERVER)");
-  t.add("dds.security_dir", &security_dir, "folder with DDS Security material; empty = security off");
+  t.add("dds.security_dir", &security_dir,
+        "folder with DDS Security material (scripts/make-pki); empty = env EDGEFLY_SECURITY_DIR, else off; "
+        "'none' = off");
   t.add("dds.security_role", &security_role, "identity (certificate) to use from security_dir; empty = component role");
   t.rule([this]() -> std::optional<std::string> {
     if ((discovery == "client" || discovery == "super_client") && discovery_servers.empty() &&
@@ -69,27 +74,56 @@ void apply_discovery(const ParticipantOptions& o, fdds::DomainParticipantQos& qo
   dc.m_DiscoveryServers = list;
 }
 
+// The security folder: dds.security_dir, else env EDGEFLY_SECURITY_DIR; "none" turns security off
+// even when the environment sets it (e.g. a test that plays an unauthenticated participant).
+std::string security_dir(const ParticipantOptions& o) {
+  std::string dir = o.security_dir;
+  if (dir.empty() && std::getenv("EDGEFLY_SECURITY_DIR")) dir = std::getenv("EDGEFLY_SECURITY_DIR");
+  return dir == "none" ? std::string() : dir;
+}
+
 void apply_security(const ParticipantOptions& o, const std::string& role, fdds::DomainParticipantQos& qos) {
-  if (o.security_dir.empty()) return;
   namespace fs = std::filesystem;
-  const fs::path dir = fs::absolute(o.security_dir);
-  const std::string who = o.security_role.empty() ? role : o.security_role;
-  const auto uri = [&](const fs::path& p) {
-    if (!fs::exists(p))
-      throw params::ConfigError("dds.security_dir: missing " + p.string() +
-                                " (create the material with scripts/make-pki " + o.security_dir + ")");
-    return "file://" + p.string();
-  };
   auto& props = qos.properties().properties();
-  props.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
-  props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", uri(dir / "ca_cert.pem"));
-  props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(dir / (who + "_cert.pem")));
-  props.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", uri(dir / (who + "_key.pem")));
-  props.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
-  props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", uri(dir / "ca_cert.pem"));
-  props.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", uri(dir / "governance.smime"));
-  props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", uri(dir / (who + "_permissions.smime")));
-  props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  const std::string dir_opt = security_dir(o);
+  std::string context = "properties of the XML profile (FASTRTPS_DEFAULT_PROFILES_FILE)";
+  if (!dir_opt.empty()) {
+    const fs::path dir = fs::absolute(dir_opt);
+    const std::string who = o.security_role.empty() ? role : o.security_role;
+    context = "dds.security_dir=" + dir_opt + ", role " + who;
+    // The folder replaces any security properties of an XML profile, so one source decides.
+    props.erase(std::remove_if(props.begin(), props.end(),
+                               [](const auto& p) { return p.name().rfind("dds.sec.", 0) == 0; }),
+                props.end());
+    // Missing files are reported by the checks below, all at once and with the fix.
+    const auto uri = [&](const std::string& file) { return "file://" + (dir / file).string(); };
+    props.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+    props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", uri("ca_cert.pem"));
+    props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(who + "_cert.pem"));
+    props.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", uri(who + "_key.pem"));
+    props.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+    props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", uri("ca_cert.pem"));
+    props.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", uri("governance.smime"));
+    props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", uri(who + "_permissions.smime"));
+    props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  }
+  // Check whatever security Fast DDS will load (ours or an XML profile's) before it does: it reports
+  // most mistakes only as "initialization error".
+  const auto get = [&](const std::string& name) {
+    for (const auto& p : props)
+      if (p.name() == name) return p.value();  // the first one, as Fast DDS's property lookup
+    return std::string();
+  };
+  if (get("dds.sec.auth.plugin") != "builtin.PKI-DH" || get("dds.sec.access.plugin") != "builtin.Access-Permissions")
+    return;
+  security::Material m;
+  m.identity_ca = get("dds.sec.auth.builtin.PKI-DH.identity_ca");
+  m.identity_certificate = get("dds.sec.auth.builtin.PKI-DH.identity_certificate");
+  m.private_key = get("dds.sec.auth.builtin.PKI-DH.private_key");
+  m.permissions_ca = get("dds.sec.access.builtin.Access-Permissions.permissions_ca");
+  m.governance = get("dds.sec.access.builtin.Access-Permissions.governance");
+  m.permissions = get("dds.sec.access.builtin.Access-Permissions.permissions");
+  security::check_or_throw(m, o.domain_id, context);
 }
 
 }  // namespace
@@ -108,7 +142,7 @@ Participant::Participant(const ParticipantOptions& options, const std::string& n
   if (!participant_) {
     throw std::runtime_error(
         "DDS: cannot create participant '" + name + "' in domain " + std::to_string(options.domain_id) +
-        (options.security_dir.empty() ? std::string()
+        (security_dir(options).empty() ? std::string()
                                       : " (security on: check certificate validity, the permissions subject "
                                         "order 'CN=..., O=..., C=...' and file:// URIs; scripts/check-pki)"));
   }

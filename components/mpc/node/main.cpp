@@ -3,6 +3,8 @@
 
 #include "edgefly/mpc/solve_once.hpp"
 
+#include <CLI/CLI.hpp>
+
 #include <fstream>
 #include <iostream>
 #include <sstream>

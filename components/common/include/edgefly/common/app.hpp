@@ -17,7 +17,6 @@
 #include "edgefly/common/metrics.hpp"
 #include "edgefly/common/params.hpp"
 
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
 #include <atomic>
@@ -25,6 +24,11 @@
 #include <functional>
 #include <memory>
 #include <string>
+
+// CLI11 is a large header-only library: only the files that add options include <CLI/CLI.hpp>.
+namespace CLI {
+class App;
+}
 
 namespace edgefly::app {
 
