@@ -11,13 +11,19 @@ target_include_directories(edgefly_params PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRE
 target_link_libraries(edgefly_params PRIVATE yaml-cpp edgefly_warnings)
 set_target_properties(edgefly_params PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# edgefly_host_id: which kernel (hence which clock) a stamp came from; used by cores and nodes.
+add_library(edgefly_host_id STATIC src/host_id.cpp)
+add_library(edgefly::host_id ALIAS edgefly_host_id)
+target_include_directories(edgefly_host_id PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(edgefly_host_id PRIVATE edgefly_warnings)
+
 # edgefly_common: DDS plumbing, clocks, metrics/HTTP, the app frame and message conversion.
 add_library(edgefly_common STATIC src/dds.cpp src/clock.cpp src/metrics.cpp src/app.cpp src/convert.cpp src/security.cpp)
 add_library(edgefly::common ALIAS edgefly_common)
 target_include_directories(edgefly_common PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_compile_definitions(edgefly_common PRIVATE EDGEFLY_VERSION="${PROJECT_VERSION}")
 target_link_libraries(edgefly_common
-  PUBLIC edgefly::types edgefly::params edgefly::msgs fastrtps fastcdr CLI11::CLI11 spdlog::spdlog Threads::Threads
+  PUBLIC edgefly::types edgefly::params edgefly::host_id edgefly::msgs fastrtps fastcdr CLI11::CLI11 spdlog::spdlog Threads::Threads
   PRIVATE PkgConfig::httplib edgefly_warnings)
 # security.cpp: start-up checks of the DDS Security material (OpenSSL C API, signed XML via tinyxml2).
 find_package(OpenSSL REQUIRED)

@@ -2,6 +2,9 @@
 // (stale, out of order, non-finite, out of range, not covering now), plays the buffered plan at the
 // robot's current time, runs the failsafe (NOMINAL -> COAST -> FALLBACK -> LAND), and publishes
 // mav_msgs/RollPitchYawrateThrust to the vehicle, the relay status and the paper's timing chain.
+// Hot standby (docs/resilience.md): with exclusive_ownership the command reader requests a DEADLINE,
+// so DDS hands ownership to the next-strongest replica when the playing one falls silent; the switch
+// shows in RelayStatus.controller_switches and in /metrics (edgefly_relay_active_controller).
 #include "edgefly/command_relay/relay.hpp"
 #include "edgefly/common/app.hpp"
 #include "edgefly/common/clock.hpp"
@@ -15,6 +18,8 @@
 #include <trajectory_msgs/msg/MultiDOFJointTrajectoryPubSubTypes.h>
 
 #include <array>
+#include <cmath>
+#include <map>
 #include <mutex>
 
 namespace edgefly::relay {
@@ -26,6 +31,9 @@ struct Config {
   double status_rate_hz = 20.0;     // relay/status publish rate
   bool exclusive_ownership = false; // hot standby: read the command topic with EXCLUSIVE ownership
   double command_deadline_s = 0.02; // DEADLINE on the command reader with exclusive ownership (failover)
+  double odom_max_position_m = 1e4; // |x|,|y|,|z| beyond this: implausible odometry, not used by the hold
+  double odom_max_speed_mps = 100.0;// |v_W| beyond this: implausible odometry
+  double no_writer_warn_s = 5.0;    // warn when no MPC command writer has matched for this long
   void bind(params::Table& t) {
     relay::bind(t, relay);
     t.add("rate_hz", &rate_hz, "attitude-thrust output rate to the vehicle", 10.0, 1000.0);
@@ -34,6 +42,12 @@ struct Config {
           "hot standby: EXCLUSIVE ownership on the command topic (the strongest live MPC replica is played)");
     t.add("command_deadline_s", &command_deadline_s,
           "with exclusive ownership: DEADLINE of the command reader; a silent replica loses ownership after it", 0.005, 1.0);
+    t.add("odom_max_position_m", &odom_max_position_m,
+          "odometry with |x|, |y| or |z| above this is refused as fallback input (counted)", 1.0, 1e9);
+    t.add("odom_max_speed_mps", &odom_max_speed_mps, "odometry with |v_W| above this is refused (counted)", 0.1, 1e6);
+    t.add("no_writer_warn_s", &no_writer_warn_s,
+          "warn when no MPC command writer has matched for this long (QoS mismatch, e.g. exclusive_ownership on one side only)",
+          0.5, 3600.0);
   }
 };
 
@@ -73,6 +87,25 @@ void run(app::Context& ctx, const Config& config) {
                      std::string("reason=\"") + to_string(static_cast<RejectReason>(r)) + "\"");
   auto& m_state = met.gauge("edgefly_relay_state", "0 WAIT 1 NOMINAL 2 COAST 3 FALLBACK 4 LAND 5 DISARMED");
   auto& m_switches = met.gauge("edgefly_relay_controller_switches", "changes of the active controller (failovers)");
+  auto& m_deadline_missed = met.counter("edgefly_relay_command_deadline_missed_total",
+                                        "command DEADLINE missed (exclusive ownership: the owner fell silent)");
+  auto& m_writers_alive = met.gauge("edgefly_relay_command_writers_alive", "MPC command writers alive (liveliness)");
+  auto& m_writers_matched = met.gauge("edgefly_relay_command_writers_matched", "MPC command writers matched");
+  auto& m_odom_rejected = met.gauge("edgefly_relay_odom_rejected", "odometry samples refused (all reasons)");
+  auto& m_odom_range = met.counter("edgefly_relay_odom_rejected_range_total",
+                                   "odometry refused as implausible (odom_max_position_m, odom_max_speed_mps)");
+  // One series per controller ever played (1 = active). Only accepted commands name a controller, so
+  // a rogue writer cannot grow this; the cap is a second guard.
+  constexpr std::size_t kMaxControllerSeries = 16;
+  std::map<std::string, metrics::Gauge*> m_active;
+  auto set_active = [&](const std::string& id) {
+    if (id.empty()) return;
+    if (m_active.find(id) == m_active.end() && m_active.size() < kMaxControllerSeries)
+      m_active[id] = &met.gauge("edgefly_relay_active_controller", "1 for the controller whose plan is played",
+                                "controller=\"" + id + "\"");
+    for (auto& [name, g] : m_active) g->set(name == id ? 1.0 : 0.0);
+  };
+  app::RateLimitedLog deadline_log{1.0};
   auto& m_rtt = met.histogram("edgefly_relay_rtt_ms", "odometry stamp to command arrival, robot clock",
                               {1, 2, 5, 10, 20, 30, 50, 75, 100, 200});
   app::RateLimitedLog reject_log{1.0};
@@ -91,6 +124,21 @@ void run(app::Context& ctx, const Config& config) {
     cq.exclusive_ownership = true;
     cq.deadline_s = config.command_deadline_s;
   }
+  dds::ReaderEvents cmd_events;
+  cmd_events.on_deadline_missed = [&] {
+    m_deadline_missed.inc();
+    std::string active;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      active = relay.active_controller_id();
+    }
+    deadline_log.warn(ctx.log(), "no command for {:.0f} ms (deadline) from {}: ownership passes to the next live replica",
+                      config.command_deadline_s * 1e3, active.empty() ? "-" : active);
+  };
+  cmd_events.on_liveliness_changed = [&](int alive, int not_alive) {
+    m_writers_alive.set(alive);
+    ctx.log().info("command writers: {} alive, {} not alive", alive, not_alive);
+  };
   dds::Reader<edgefly::msg::MpcCommand, edgefly::msg::MpcCommandPubSubType> cmd_reader(
       p, ctx.topic("mpc/command"), cq, [&](const edgefly::msg::MpcCommand& m, const dds::SampleMeta&) {
         const TimeNs now = now_wall_ns();
@@ -119,11 +167,16 @@ void run(app::Context& ctx, const Config& config) {
           timing_msg.offset_exact(t.offset_exact);
           timing_writer.write(timing_msg);
         }
-      });
+      },
+      cmd_events);
   dds::Reader<nav_msgs::msg::Odometry, nav_msgs::msg::OdometryPubSubType> odom_reader(
       p, ctx.topic("odometry"), dds::Qos::state(), [&](const nav_msgs::msg::Odometry& m, const dds::SampleMeta&) {
         OdometrySample s;
-        const bool ok = convert::from_msg(m, s);
+        bool ok = convert::from_msg(m, s);
+        if (ok && ((s.p_W.array().abs() > config.odom_max_position_m).any() || s.v_W.norm() > config.odom_max_speed_mps)) {
+          m_odom_range.inc();
+          ok = false;  // finite but implausible: handed on as non-finite so the relay counts it
+        }
         std::lock_guard<std::mutex> lock(mutex);
         if (ok) relay.on_odometry(s, now_wall_ns());
         else relay.on_odometry(OdometrySample{s.stamp_ns, Eigen::Vector3d::Constant(NAN), s.v_W, s.q_W_B, s.w_B},
@@ -149,6 +202,9 @@ void run(app::Context& ctx, const Config& config) {
   mav_msgs::msg::RollPitchYawrateThrust out;
   edgefly::msg::RelayStatus status;
   RelayState last_state = RelayState::kWait;
+  std::string last_controller;
+  TimeNs unmatched_since_ns = now_mono_ns();
+  bool warned_unmatched = false;
   for (long tick = 0; !ctx.shutdown_requested(); ++tick) {
     loop.wait();
     const TimeNs now = now_wall_ns();
@@ -161,8 +217,16 @@ void run(app::Context& ctx, const Config& config) {
                        relay.active_controller_id().empty() ? "" : " (controller " + relay.active_controller_id() + ")");
         last_state = relay.state();
       }
+      if (relay.active_controller_id() != last_controller) {
+        if (!last_controller.empty())
+          ctx.log().info("active controller {} -> {} (switch {}, state {})", last_controller, relay.active_controller_id(),
+                         relay.controller_switches(), to_string(relay.state()));
+        last_controller = relay.active_controller_id();
+        set_active(last_controller);
+      }
       m_state.set(static_cast<double>(relay.state()));
       m_switches.set(static_cast<double>(relay.controller_switches()));
+      m_odom_rejected.set(static_cast<double>(relay.counters().odom_rejected));
       if (tick % status_every == 0) {
         const auto& c = relay.counters();
         status.header().stamp(convert::to_msg_time(now));
@@ -183,6 +247,18 @@ void run(app::Context& ctx, const Config& config) {
     }
     convert::to_msg(cmd, out);
     out_writer.write(out);
+    // A QoS mismatch (DEADLINE, ownership kind) fails silently in DDS: say so once.
+    const int writers = cmd_reader.matched();
+    m_writers_matched.set(writers);
+    if (writers > 0) {
+      unmatched_since_ns = now_mono_ns();
+      warned_unmatched = false;
+    } else if (!warned_unmatched && ns_to_s(now_mono_ns() - unmatched_since_ns) > config.no_writer_warn_s) {
+      ctx.log().warn("no MPC command writer matched on {} for {:.0f} s (is the MPC running; with exclusive_ownership, "
+                     "do both sides set it and is the MPC's command_deadline_s <= {} s?)",
+                     ctx.topic("mpc/command"), config.no_writer_warn_s, config.command_deadline_s);
+      warned_unmatched = true;
+    }
   }
 }
 

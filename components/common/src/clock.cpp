@@ -1,8 +1,6 @@
 #include "edgefly/common/clock.hpp"
 
 #include <ctime>
-#include <fstream>
-#include <string>
 
 namespace edgefly {
 namespace {
@@ -34,13 +32,5 @@ TimeNs RateLoop::wait() {
   return woke_for;
 }
 
-std::uint64_t host_id() {
-  std::ifstream in("/proc/sys/kernel/random/boot_id");
-  std::string id;
-  std::getline(in, id);
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : id) h = (h ^ c) * 1099511628211ULL;
-  return h;
-}
 
 }  // namespace edgefly

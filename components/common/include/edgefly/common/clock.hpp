@@ -2,6 +2,7 @@
 // hosts can be compared; pacing and timeouts use the monotonic clock, which never jumps.
 #pragma once
 
+#include "edgefly/common/host_id.hpp"
 #include "edgefly/common/types.hpp"
 
 #include <cstdint>
@@ -27,8 +28,5 @@ class RateLoop {
   std::uint64_t overruns_ = 0;
 };
 
-/// Host identity: FNV-1a of /proc/sys/kernel/random/boot_id. Equal ids mean one kernel, one clock
-/// (also across network namespaces and containers on that host).
-std::uint64_t host_id();
 
 }  // namespace edgefly

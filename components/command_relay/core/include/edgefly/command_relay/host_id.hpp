@@ -1,17 +1,9 @@
-// Host identity for the timing chain: a command whose edge_host_id equals the relay's own id was
-// stamped on the same machine, hence the same clock, so the T_ttre / T_tter split is exact.
+// The relay's names for the host identity (implemented once, in edgefly/common/host_id.hpp).
 #pragma once
 
-#include <cstdint>
-#include <string_view>
+#include "edgefly/common/host_id.hpp"
 
 namespace edgefly::relay {
-
-/// FNV-1a, 64 bit.
-std::uint64_t fnv1a64(std::string_view bytes);
-
-/// FNV-1a 64 of /proc/sys/kernel/random/boot_id (trailing whitespace stripped): equal for every
-/// process and container on one booted kernel. 0 if unreadable; 0 never matches (see LoopTimingEstimator).
-std::uint64_t local_host_id();
-
+using edgefly::fnv1a64;
+inline std::uint64_t local_host_id() { return edgefly::host_id(); }
 }  // namespace edgefly::relay

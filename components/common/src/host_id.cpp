@@ -1,10 +1,10 @@
 // Host id from the kernel's boot id (shared by containers on one host, unlike the hostname).
-#include "edgefly/command_relay/host_id.hpp"
+#include "edgefly/common/host_id.hpp"
 
 #include <fstream>
 #include <string>
 
-namespace edgefly::relay {
+namespace edgefly {
 
 std::uint64_t fnv1a64(std::string_view bytes) {
   std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a 64 offset basis
@@ -15,7 +15,7 @@ std::uint64_t fnv1a64(std::string_view bytes) {
   return h;
 }
 
-std::uint64_t local_host_id() {
+std::uint64_t host_id() {
   std::ifstream f("/proc/sys/kernel/random/boot_id");
   std::string id;
   if (!f || !std::getline(f, id)) return 0;
@@ -23,4 +23,4 @@ std::uint64_t local_host_id() {
   return id.empty() ? 0 : fnv1a64(id);
 }
 
-}  // namespace edgefly::relay
+}  // namespace edgefly
