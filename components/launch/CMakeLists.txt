@@ -26,6 +26,7 @@ target_link_libraries(edgefly_launch_runner
 
 add_executable(edgefly-launch src/main.cpp)
 target_link_libraries(edgefly-launch PRIVATE edgefly_launch_runner CLI11::CLI11 edgefly_warnings)
+set_target_properties(edgefly-launch PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 install(TARGETS edgefly-launch RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(EDGEFLY_BUILD_TESTS)
