@@ -371,7 +371,8 @@ std::vector<std::string> roles_in(const std::string& dir) {
   for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
     const std::string f = e.path().filename().string();
     const std::string suffix = "_cert.pem";
-    if (f.size() > suffix.size() && f.compare(f.size() - suffix.size(), suffix.size(), suffix) == 0)
+    if (f != "ca_cert.pem" && f.size() > suffix.size() &&
+        f.compare(f.size() - suffix.size(), suffix.size(), suffix) == 0)
       roles.push_back(f.substr(0, f.size() - suffix.size()));
   }
   std::sort(roles.begin(), roles.end());

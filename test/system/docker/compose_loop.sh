@@ -2,7 +2,7 @@
 # system.docker.compose_loop: the closed loop under docker compose. Builds the image
 # (containers/build-images; cached layers when the sources did not change), brings up the edge
 # (discovery server, MPC) and the simulated robot (vehicle, relay, reference: a circle) with host
-# networking, records EDGEFLY_LOOP_RECORD_S (default 20) s, and checks the recorder's summary.json:
+# networking, records EDGEFLY_LOOP_FLIGHT_S (default 20) s of flight, and checks the recorder's summary.json:
 #   relay.accepted > 0, tracking.rms_error_after_ramp_m < 0.15, timing.complete_chain_fraction
 #   >= 0.99, relay.final_state NOMINAL.
 # Removes every container it made (trap), also on failure. Env: see lib.sh; EDGEFLY_DDS_PROFILE
@@ -11,9 +11,10 @@
 source "$(dirname "$0")/lib.sh"
 setup_project 24000 71
 ensure_engine_and_image
-export EDGEFLY_TRAJECTORY=circle EDGEFLY_RUN_NAME=loop EDGEFLY_RECORD_S=${EDGEFLY_LOOP_RECORD_S:-20}
+export EDGEFLY_TRAJECTORY=circle EDGEFLY_RUN_NAME=loop
 start_loop
-wait_recorder $((EDGEFLY_RECORD_S + 60))
+sleep_until_flight "${EDGEFLY_LOOP_FLIGHT_S:-20}"
+stop_recorder
 
 log "transport: ipc $EDGEFLY_IPC, DDS profile $EDGEFLY_DDS_PROFILE"
 echo "     rtt_ms median $(j timing.rtt_ms.median) p99 $(j timing.rtt_ms.p99) (n=$(j timing.rtt_ms.count)), solve_ms median $(j timing.solve_ms.median)"
@@ -23,8 +24,8 @@ check tracking.rms_error_after_ramp_m "$(j tracking.rms_error_after_ramp_m)" '<'
 check timing.complete_chain_fraction "$(j timing.complete_chain_fraction)" '>=' 0.99
 final=$(j relay.final_state)
 if [ "$final" = NOMINAL ]; then echo "ok   relay.final_state = NOMINAL"; else echo "FAIL relay.final_state = $final (want NOMINAL)"; CHECK_FAILED=1; fi
-for s in discovery mpc state-publisher command-relay reference-generator; do
-  [ "$(docker inspect -f '{{.RestartCount}}' "$(cid_of "$s")")" = 0 ] || { echo "FAIL $s restarted during the run"; CHECK_FAILED=1; }
-done
+# shellcheck disable=SC2046
+restarted=$(docker inspect -f '{{.Name}} {{.RestartCount}}' $(docker ps -aq --filter "label=com.docker.compose.project=$PROJECT") | awk '$2 != 0')
+[ -z "$restarted" ] || { echo "FAIL containers restarted during the run: $restarted"; CHECK_FAILED=1; }
 [ "$CHECK_FAILED" = 0 ] || fail "the loop did not close as required (numbers above)"
 log "PASS"

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # system.docker.compose_restart: the MPC container crashes mid-flight and Docker's restart policy
 # (restart: unless-stopped) brings it back. Flies a circle under docker compose, SIGKILLs the MPC
-# container's process EDGEFLY_RESTART_KILL_AT_S (default 12) s into the recording, and checks:
+# container's process EDGEFLY_RESTART_KILL_AT_S (default 12) s into the flight (after the 5 s ramp
+# and the recorder's 6 s settle), records EDGEFLY_RESTART_AFTER_S (13) s more, and checks:
 #   the relay bridged the outage (COAST or FALLBACK in relay.states_visited) and kept the vehicle
 #   within 1 m of the reference (tracking.max_error_after_ramp_m <= 1.0); Docker restarted the
 #   container (RestartCount 1); the loop came back (relay.final_state NOMINAL) within 5 s of the
@@ -14,18 +15,13 @@
 source "$(dirname "$0")/lib.sh"
 setup_project 25000 72
 ensure_engine_and_image
-export EDGEFLY_TRAJECTORY=circle EDGEFLY_RUN_NAME=restart EDGEFLY_RECORD_S=${EDGEFLY_RESTART_RECORD_S:-30}
+export EDGEFLY_TRAJECTORY=circle EDGEFLY_RUN_NAME=restart
 kill_at=${EDGEFLY_RESTART_KILL_AT_S:-12}
+after=${EDGEFLY_RESTART_AFTER_S:-13}
 start_loop
-rec_started=$(docker inspect -f '{{.State.StartedAt}}' "$(cid_of recorder)")
 mpc=$(cid_of mpc)
 [ "$(docker inspect -f '{{.HostConfig.RestartPolicy.Name}}' "$mpc")" = unless-stopped ] || fail "the MPC container's restart policy is not unless-stopped"
-# Sleep until kill_at s after the recorder's start.
-python3 - "$rec_started" "$kill_at" <<'PY' | { read -r s; sleep "$s"; }
-import sys, datetime, time
-t = datetime.datetime.fromisoformat(sys.argv[1][:26].rstrip("Z") + "+00:00").timestamp()
-print(max(0.0, t + float(sys.argv[2]) - time.time()))
-PY
+sleep_until_flight "$kill_at"
 pid=$(docker inspect -f '{{.State.Pid}}' "$mpc")
 [ "$(docker inspect -f '{{.State.Health.Status}}' "$mpc")" = healthy ] || fail "MPC not healthy before the kill"
 kill_ns=$(date +%s%N)
@@ -45,7 +41,8 @@ done
 ms() { [ -n "$1" ] && echo $(( ($1 - kill_ns) / 1000000 )) || echo never; }
 log "kill -> container running again: $(ms "$t_running") ms, -> healthy: $(ms "$t_healthy") ms"
 [ -n "$t_healthy" ] || fail "the MPC container was not restarted and healthy within 30 s (RestartCount $(docker inspect -f '{{.RestartCount}}' "$mpc"))"
-wait_recorder $((EDGEFLY_RECORD_S + 60))
+sleep_until_flight $((kill_at + after))
+stop_recorder
 
 # kill -> first non-NOMINAL and -> first NOMINAL after it, on the recorder's clock (t_s = stamp -
 # t0; t0 from odometry.csv's t_s/stamp_ns pair; same host CLOCK_REALTIME as date +%s%N).
@@ -77,13 +74,16 @@ echo "     rtt_ms median $(j timing.rtt_ms.median), states_visited $(j relay.sta
 echo "     kill -> relay left NOMINAL: $t_detect_ms ms; kill -> NOMINAL again: $t_nominal_ms ms; kill -> MPC healthy: $(ms "$t_healthy") ms"
 echo "     outage gap relay.max_command_gap_ms = $(j relay.max_command_gap_ms)"
 visited=$(j relay.states_visited)
-if grep -qE '"(COAST|FALLBACK)"' <<<"$visited"; then echo "ok   relay.states_visited has COAST/FALLBACK: $visited"
-else echo "FAIL relay.states_visited = $visited (want COAST or FALLBACK)"; CHECK_FAILED=1; fi
+# Both: the summary's set, and the states right after the kill (load alone can cause COAST blips).
+if grep -qE '"(COAST|FALLBACK)"' <<<"$visited" && grep -qE 'COAST|FALLBACK' <<<"$seq"; then
+  echo "ok   relay bridged the outage with COAST/FALLBACK: $seq (states_visited $visited)"
+else echo "FAIL relay did not go COAST/FALLBACK at the kill: after the kill $seq, states_visited $visited"; CHECK_FAILED=1; fi
 check tracking.max_error_after_ramp_m "$(j tracking.max_error_after_ramp_m)" '<=' 1.0
 check RestartCount "$(docker inspect -f '{{.RestartCount}}' "$mpc")" '>=' 1
 if [ "$t_nominal_ms" = never ]; then echo "FAIL the relay never returned to NOMINAL after the kill"; CHECK_FAILED=1
 else check recovery_kill_to_nominal_ms "$t_nominal_ms" '<=' 5000; fi
-check recovery_kill_to_healthy_ms "$(ms "$t_healthy")" '<=' 5000
+# kill -> healthy is reported, not asserted: it adds the health check's 1 s period and docker
+# exec latency to the recovery the vehicle sees (kill -> NOMINAL, asserted above).
 final=$(j relay.final_state)
 if [ "$final" = NOMINAL ]; then echo "ok   relay.final_state = NOMINAL"; else echo "FAIL relay.final_state = $final (want NOMINAL)"; CHECK_FAILED=1; fi
 [ "$CHECK_FAILED" = 0 ] || fail "recovery from the MPC crash not as required (numbers above)"

@@ -83,18 +83,22 @@ dc() {
     --profile sim --profile record "$@"
 }
 
-show_logs() {
-  local s
-  for s in discovery mpc state-publisher command-relay reference-generator recorder; do
-    echo "--- $s (last 15 lines)"; dc logs --no-color --tail 15 "$s" 2>&1 | tail -n 15 || true
-  done
+# Every container's log into the run folder (one compose call); on failure also the last lines.
+save_logs() {
+  DC_TIMEOUT=60 dc logs --no-color --timestamps > "$WORK/compose.log" 2>&1 || true
+  if [ "${1:-}" = show ]; then
+    local s
+    for s in discovery mpc state-publisher command-relay reference-generator recorder; do
+      echo "--- $s (last 10 lines)"; grep "^${s}_1 " "$WORK/compose.log" | tail -n 10 || true
+    done
+  fi
 }
 
 cleanup() {
   local rc=$?
   trap - EXIT
   if [ -n "${PROJECT:-}" ]; then
-    [ "$rc" -ne 0 ] && show_logs
+    if [ "$rc" -ne 0 ]; then save_logs show; else save_logs; fi
     DC_TIMEOUT=60 dc down --remove-orphans --timeout 5 >/dev/null 2>&1 || true
     # Backstop: anything still labelled with the project (e.g. compose itself timed out).
     local ids; ids=$(docker ps -aq --filter "label=com.docker.compose.project=$PROJECT" 2>/dev/null || true)
@@ -113,14 +117,15 @@ health_of() { docker inspect -f '{{if .State.Health}}{{.State.Health.Status}}{{e
 # wait_healthy TIMEOUT_S SERVICE...
 wait_healthy() {
   local budget=$1; shift
-  local deadline=$(( $(date +%s) + budget )) s cid
+  local deadline=$(( $(date +%s) + budget )) s cid state
   for s in "$@"; do
+    cid=""
     while :; do
-      cid=$(cid_of "$s")
+      [ -n "$cid" ] || cid=$(cid_of "$s")
       if [ -n "$cid" ]; then
-        [ "$(health_of "$cid")" = healthy ] && break
-        [ "$(docker inspect -f '{{.State.Running}}' "$cid")" = true ] \
-          || fail "$s exited (code $(docker inspect -f '{{.State.ExitCode}}' "$cid"))"
+        state=$(docker inspect -f '{{.State.Running}} {{if .State.Health}}{{.State.Health.Status}}{{end}} {{.State.ExitCode}}' "$cid")
+        [[ $state == "true healthy"* ]] && break
+        [[ $state == true* ]] || fail "$s exited (code ${state##* })"
       fi
       [ "$(date +%s)" -lt "$deadline" ] || fail "$s not healthy within $budget s"
       sleep 0.3
@@ -140,12 +145,15 @@ cgroup_of() {
   echo "$mnt$rel"
 }
 
-# Starts the loop: edge (discovery, MPC) and robot (vehicle, relay) healthy, then the recorder,
-# then the reference generator (so the recorder sees the ramp from its start).
+# Starts the loop: edge (discovery, MPC), then the recorder (so it sees the flight from its
+# start; it runs until stop_recorder, EDGEFLY_RECORD_S is only a safety bound), then the robot
+# (vehicle, relay, reference; compose orders them by depends_on + health). Sets T_FLIGHT_NS when
+# the reference generator is healthy (= the trajectory is being published).
 start_loop() {
-  log "up: discovery mpc state-publisher command-relay (project $PROJECT, domain $EDGEFLY_DOMAIN_ID, discovery :$EDGEFLY_DISCOVERY_PORT)"
-  dc up -d discovery mpc state-publisher command-relay > "$WORK/up.log" 2>&1 || { cat "$WORK/up.log"; fail "docker-compose up failed"; }
-  wait_healthy 90 discovery mpc state-publisher command-relay
+  export EDGEFLY_RECORD_S=${EDGEFLY_RECORD_S:-300}
+  log "up: discovery mpc (project $PROJECT, domain $EDGEFLY_DOMAIN_ID, discovery :$EDGEFLY_DISCOVERY_PORT, ipc $EDGEFLY_IPC, $EDGEFLY_DDS_PROFILE)"
+  dc up -d discovery mpc > "$WORK/up.log" 2>&1 || { cat "$WORK/up.log"; fail "docker-compose up failed"; }
+  wait_healthy 90 discovery mpc
   if [ -n "${WITH_MPC_CGROUP:-}" ]; then
     local cg; cg=$(cgroup_of "$(cid_of mpc)") || fail "no cgroup v2 cpu.stat for the MPC container"
     export EDGEFLY_RECORDER_CPU_CGROUPS="mpc=/host$cg"
@@ -153,35 +161,55 @@ start_loop() {
   fi
   dc up -d --no-deps recorder >> "$WORK/up.log" 2>&1 || { cat "$WORK/up.log"; fail "recorder did not start"; }
   wait_healthy 60 recorder
-  dc up -d --no-deps reference-generator >> "$WORK/up.log" 2>&1 || { cat "$WORK/up.log"; fail "reference generator did not start"; }
-  wait_healthy 60 reference-generator
+  dc up -d state-publisher command-relay reference-generator >> "$WORK/up.log" 2>&1 \
+    || { cat "$WORK/up.log"; fail "the robot side did not start"; }
+  wait_healthy 90 state-publisher command-relay reference-generator
+  T_FLIGHT_NS=$(date +%s%N)
 }
 
-# wait_recorder TIMEOUT_S: waits for the recorder to end by itself; prints the summary path.
-wait_recorder() {
+# sleep_until_flight S: sleeps until S seconds after T_FLIGHT_NS.
+sleep_until_flight() {
+  local left_ms=$(( $1 * 1000 - ($(date +%s%N) - T_FLIGHT_NS) / 1000000 ))
+  [ "$left_ms" -le 0 ] || sleep "$(printf '%d.%03d' $((left_ms / 1000)) $((left_ms % 1000)))"
+}
+
+# stop_recorder: SIGTERM (a clean stop: it writes summary.json, exits 0); sets SUMMARY.
+stop_recorder() {
   local cid; cid=$(cid_of recorder)
-  local code; code=$(timeout "$1" docker wait "$cid") || fail "recorder still running after $1 s"
+  [ "$(docker inspect -f '{{.State.Running}}' "$cid")" = true ] || fail "the recorder ended early (code $(docker inspect -f '{{.State.ExitCode}}' "$cid"))"
+  timeout 60 docker stop -t 20 "$cid" >/dev/null || fail "docker stop of the recorder failed"
+  local code; code=$(docker inspect -f '{{.State.ExitCode}}' "$cid")
   [ "$code" = 0 ] || { docker logs --tail 20 "$cid"; fail "recorder exited with $code"; }
   SUMMARY="$EDGEFLY_RUNS_DIR/$EDGEFLY_RUN_NAME/summary.json"
   [ -f "$SUMMARY" ] || fail "no $SUMMARY"
-  log "summary: $SUMMARY"
+  load_summary
+  log "recorded $(( ($(date +%s%N) - T_FLIGHT_NS) / 1000000000 )) s of flight; summary: $SUMMARY"
 }
 
-# jq-like read of summary.json: j 'timing.rtt_ms.median'
-j() {
-  python3 - "$SUMMARY" "$1" <<'PY'
+# load_summary: flattens summary.json once into S[dotted.key] (lists as JSON), so the checks below
+# cost no further process starts (this host is often heavily loaded).
+declare -A S
+load_summary() {
+  local k v
+  while IFS=$'\t' read -r k v; do S[$k]=$v; done < <(python3 - "$SUMMARY" <<'PY'
 import json, sys
-v = json.load(open(sys.argv[1]))
-for k in sys.argv[2].split("."):
-    v = v[k] if isinstance(v, dict) else v[int(k)]
-print(json.dumps(v) if isinstance(v, (list, dict)) else v)
+def walk(p, v):
+    if isinstance(v, dict):
+        for k, x in v.items():
+            walk(p + [k], x)
+    else:
+        print(".".join(p) + "\t" + (json.dumps(v) if isinstance(v, list) else str(v)))
+walk([], json.load(open(sys.argv[1])))
 PY
+)
 }
+j() { echo "${S[$1]-missing}"; }
 
 # check NAME VALUE OP BOUND: numeric assertion that prints the number either way.
 CHECK_FAILED=0
 check() {
-  if python3 -c "import sys; a=float(sys.argv[1]); b=float(sys.argv[3]); sys.exit(0 if {'<':a<b,'<=':a<=b,'>':a>b,'>=':a>=b}[sys.argv[2]] else 1)" "$2" "$3" "$4"; then
+  if awk -v a="$2" -v op="$3" -v b="$4" 'BEGIN { if (a !~ /^-?[0-9.eE+-]+$/) exit 1;
+      ok = (op == "<") ? a < b : (op == "<=") ? a <= b : (op == ">") ? a > b : a >= b; exit !ok }'; then
     echo "ok   $1 = $2 ($3 $4)"
   else
     echo "FAIL $1 = $2 (want $3 $4)"; CHECK_FAILED=1

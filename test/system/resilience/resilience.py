@@ -1,0 +1,798 @@
+#!/usr/bin/env python3
+"""Resilience suite (docs/resilience.md): flies the circle over real DDS, injects one fault after
+another, and checks the numbers each fault must meet. Every flight is bounded (the recorder ends it)
+and the suite prints one table: fault, command gap, max error, relay states visited, recovered.
+
+  resilience.py [--bin DIR] [--only standby,upgrade,single,outage,lossy] [--out FILE.md]
+
+Flights (faults within one flight are independent and separated in time):
+  standby   two MPC replicas, EXCLUSIVE ownership: kill -9 the primary; then kill one of the two
+            discovery servers, restart the standby (kill -9, launcher restarts it) and make it take over
+  upgrade   zero-downtime upgrade: start mpc-b with a higher strength beside mpc-a, stop mpc-a
+  single    one MPC: SIGSTOP 2 s + SIGCONT; kill -9 (the launcher restarts it); garbage at 1 kHz
+  outage    link emulator: a 0.5 s outage, and (a second flight) a 3 s outage of both directions
+  lossy     link emulator: 20 % loss and 50 ms jitter both ways for 30 s
+
+Only processes this script started are signalled, each by its pid (the launcher prints them).
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import re
+import signal
+import socket
+import subprocess
+import sys
+import threading
+import time
+import urllib.request
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
+LAUNCH = os.path.join(ROOT, "bringup", "launch")
+CFG = os.path.join(ROOT, "bringup", "uav1")
+# Metrics ports of the suite's flights: not the bringup defaults 9101-9106, which other tests' flights
+# use. The HTTP endpoint sets SO_REUSEPORT, so a second flight on the same port would not fail: the
+# kernel would split our scrapes between the two processes.
+PORT_BASE = int(os.environ.get("RESILIENCE_PORT_BASE", "9200"))
+METRICS = {"vehicle": PORT_BASE + 1, "reference": PORT_BASE + 2, "mpc": PORT_BASE + 3, "relay": PORT_BASE + 4,
+           "recorder": PORT_BASE + 5, "link": PORT_BASE + 6, "mpc-b": PORT_BASE + 13}
+PORT_VARS = {"VEHICLE_PORT": METRICS["vehicle"], "REFERENCE_PORT": METRICS["reference"], "MPC_PORT": METRICS["mpc"],
+             "RELAY_PORT": METRICS["relay"], "RECORDER_PORT": METRICS["recorder"], "LINK_PORT": METRICS["link"],
+             "MPC_B_METRICS_PORT": METRICS["mpc-b"]}
+STATE_NAMES = ["WAIT", "NOMINAL", "COAST", "FALLBACK", "LAND", "DISARMED"]
+# Discovery-server ports of this suite: away from the bringup default 11811 and the other tests' 1191x.
+DS_BASE = int(os.environ.get("RESILIENCE_DS_PORT", "11921"))
+
+
+def log(msg):
+    print(f"[resilience {time.strftime('%H:%M:%S')}] {msg}", flush=True)
+
+
+# ---------------------------------------------------------------------------------------------------
+# Processes and metrics
+# ---------------------------------------------------------------------------------------------------
+def port_busy(port):
+    with socket.socket() as s:
+        s.settimeout(0.2)
+        return s.connect_ex(("127.0.0.1", port)) == 0
+
+
+def other_flights():
+    """Loop processes of someone else's flight (this suite has none running between its flights)."""
+    names = ("edgefly-command", "edgefly-mpc", "edgefly-recorde", "edgefly-state-p")
+    found = []
+    for pid in os.listdir("/proc"):
+        if not pid.isdigit():
+            continue
+        try:
+            comm = open(f"/proc/{pid}/comm").read().strip()
+        except OSError:
+            continue
+        if comm.startswith(names):
+            found.append(f"{comm}[{pid}]")
+    return found
+
+
+def wait_quiet(ports, timeout_s):
+    """Waits while our metrics ports are taken or another flight runs on this host: two flights on 2
+    cores starve each other's 100 Hz loops, and that is not the fault under test. After timeout_s it
+    flies anyway (a taken port is still an error)."""
+    end = time.time() + timeout_s
+    while True:
+        busy = [p for p in ports if port_busy(p)]
+        others = other_flights()
+        if not busy and not others:
+            return
+        if time.time() > end:
+            if busy:
+                raise RuntimeError(f"ports {busy} still in use after {timeout_s:.0f} s (another flight running?)")
+            log(f"another flight is still running ({', '.join(others[:4])}): flying anyway, expect a loaded host")
+            return
+        log(f"waiting: {'ports ' + str(busy) + ' in use; ' if busy else ''}other flight processes {', '.join(others[:4])}")
+        time.sleep(5)
+
+
+def scrape(port, timeout=1.0):
+    """Prometheus text -> {(name, labels-without-const): value}."""
+    out = {}
+    try:
+        text = urllib.request.urlopen(f"http://127.0.0.1:{port}/metrics", timeout=timeout).read().decode()
+    except OSError:
+        return None
+    for line in text.splitlines():
+        m = re.match(r'^([a-zA-Z_:][\w:]*)(?:\{(.*)\})?\s+(\S+)$', line)
+        if not m:
+            continue
+        labels = dict(re.findall(r'(\w+)="([^"]*)"', m.group(2) or ""))
+        for k in ("vehicle", "component", "namespace", "role"):
+            labels.pop(k, None)
+        out[(m.group(1), tuple(sorted(labels.items())))] = float(m.group(3))
+    return out
+
+
+def metric(scraped, name, **labels):
+    if not scraped:
+        return float("nan")
+    want = tuple(sorted(labels.items()))
+    total, found = 0.0, False
+    for (n, l), v in scraped.items():
+        if n == name and all(item in l for item in want):
+            total += v
+            found = True
+    return total if found else float("nan")
+
+
+class Flight:
+    """One edgefly-launch run, plus processes the suite starts beside it."""
+
+    def __init__(self, suite, name, launch_file, variables, duration_s):
+        self.suite, self.name, self.duration_s = suite, name, duration_s
+        self.run_name = f"res-{name}-{os.getpid()}"
+        self.run_dir = os.path.join(ROOT, "runs", self.run_name)
+        self.launch_file = os.path.join(LAUNCH, launch_file)
+        self.variables = dict({k: str(v) for k, v in PORT_VARS.items()}, **variables, DURATION=str(duration_s),
+                              RUN_NAME=self.run_name)
+        self.pids, self.restarts, self.ready, self.lines = {}, {}, set(), []
+        self.events = []  # (label, wall ns)
+        self.extra = {}  # processes started by the suite: name -> Popen
+        self.data = {}   # measurements taken during the flight (metric scrapes) for the checks
+        self.lock = threading.Lock()
+        self.launcher = None
+        self.rc = None
+
+    # -- launcher
+    def start(self):
+        env = dict(os.environ, PATH=self.suite.bin + os.pathsep + os.environ["PATH"])
+        cmd = ["edgefly-launch", self.launch_file, "--color", "never"]
+        for k, v in self.variables.items():
+            cmd += ["--var", f"{k}={v}"]
+        log(f"{self.name}: {' '.join(cmd[:2])} ({self.duration_s} s) -> runs/{self.run_name}")
+        self.launcher = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                         text=True, bufsize=1, preexec_fn=self.suite.renice)
+        threading.Thread(target=self._pump, daemon=True).start()
+
+    def _pump(self):
+        for line in self.launcher.stdout:
+            line = line.rstrip("\n")
+            with self.lock:
+                self.lines.append((time.time_ns(), line))
+                m = re.search(r"\| started (\S+) \(pid (\d+)\)(, restart (\d+))?", line)
+                if m:
+                    self.pids[m.group(1)] = int(m.group(2))
+                    if m.group(4):
+                        self.restarts[m.group(1)] = int(m.group(4))
+                m = re.search(r"\| (\S+) is ready", line)
+                if m:
+                    self.ready.add(m.group(1))
+            if self.suite.verbose or re.search(r"launch\s+\||FAILED|restart", line):
+                print(f"    {line}", flush=True)
+
+    def pid(self, proc):
+        with self.lock:
+            return self.pids[proc]
+
+    def line_after(self, pattern, after_ns=0):
+        with self.lock:
+            for t, line in self.lines:
+                if t >= after_ns and re.search(pattern, line):
+                    return t
+        return None
+
+    def wait_for(self, what, predicate, timeout_s):
+        end = time.time() + timeout_s
+        while time.time() < end:
+            if self.launcher.poll() is not None:
+                raise RuntimeError(f"{self.name}: the launcher exited ({self.launcher.returncode}) while waiting for {what}")
+            v = predicate()
+            if v:
+                return v
+            time.sleep(0.05)
+        raise RuntimeError(f"{self.name}: timed out after {timeout_s} s waiting for {what}")
+
+    def relay_state(self):
+        s = scrape(METRICS["relay"], timeout=0.5)
+        v = metric(s, "edgefly_relay_state")
+        return None if math.isnan(v) else STATE_NAMES[int(v)]
+
+    def wait_nominal(self, timeout_s=40):
+        self.wait_for("relay NOMINAL", lambda: self.relay_state() == "NOMINAL", timeout_s)
+        return time.time()
+
+    def event(self, label):
+        self.events.append((label, time.time_ns()))
+        log(f"{self.name}: {label}")
+
+    def signal(self, proc, sig, label=None, group=True):
+        """Signals a process the launcher started for us, by its pid (its process group for
+        `fastdds discovery`, whose server is a child of a Python wrapper)."""
+        if proc in self.extra:
+            pid = self.extra[proc].pid
+            group = False
+        else:
+            pid = self.pid(proc)
+        self.event(label or f"{signal.Signals(sig).name} {proc}")
+        if group:
+            os.killpg(pid, sig)
+        else:
+            os.kill(pid, sig)
+
+    def spawn(self, name, cmd):
+        """A process beside the launcher's (driven by the suite: upgrade replicas, the rogue)."""
+        env = dict(os.environ, PATH=self.suite.bin + os.pathsep + os.environ["PATH"],
+                   ROS_DISCOVERY_SERVER=self.variables.get("DISCOVERY", ""))
+        os.makedirs(os.path.join(self.run_dir, "logs"), exist_ok=True)
+        out = open(os.path.join(self.run_dir, "logs", f"{name}.log"), "w")
+        self.extra[name] = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=out, stderr=subprocess.STDOUT,
+                                            preexec_fn=self.suite.renice)
+        self.event(f"start {name}")
+        return self.extra[name]
+
+    def sleep_until(self, t_wall):
+        while time.time() < t_wall:
+            if self.launcher.poll() is not None:
+                raise RuntimeError(f"{self.name}: the launcher exited ({self.launcher.returncode}) early")
+            time.sleep(min(0.02, max(0.0, t_wall - time.time())))
+
+    def finish(self, timeout_s=60):
+        try:
+            self.rc = self.launcher.wait(timeout=self.duration_s + timeout_s)
+        except subprocess.TimeoutExpired:
+            self.launcher.send_signal(signal.SIGTERM)
+            self.rc = self.launcher.wait(timeout=30)
+        for name, p in self.extra.items():
+            if p.poll() is None:
+                p.send_signal(signal.SIGTERM)
+                try:
+                    p.wait(timeout=10)
+                except subprocess.TimeoutExpired:
+                    p.kill()
+                    p.wait()
+        log(f"{self.name}: launcher exit {self.rc}")
+        self.save()
+        return Run(self)
+
+    def save(self):
+        """What the analysis needs besides the run folder, so a flight can be re-checked (--recheck)."""
+        os.makedirs(self.run_dir, exist_ok=True)
+        with open(os.path.join(self.run_dir, "resilience-flight.json"), "w") as fh:
+            json.dump({"name": self.name, "events": self.events, "restarts": self.restarts, "rc": self.rc,
+                       "extra_rc": {k: p.returncode for k, p in self.extra.items()}, "data": self.data}, fh, indent=1,
+                      default=str)
+
+    @staticmethod
+    def load(suite, run_dir):
+        j = json.load(open(os.path.join(run_dir, "resilience-flight.json")))
+        f = Flight(suite, j["name"], "-", {}, 0)
+        f.run_dir, f.events, f.restarts, f.rc, f.data = run_dir, [tuple(e) for e in j["events"]], j["restarts"], j["rc"], j["data"]
+        f.extra = {k: type("Done", (), {"returncode": v, "pid": -1})() for k, v in j["extra_rc"].items()}
+        return f
+
+
+# ---------------------------------------------------------------------------------------------------
+# Run folder analysis
+# ---------------------------------------------------------------------------------------------------
+def read_csv(path):
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+class Run:
+    def __init__(self, flight):
+        self.flight = flight
+        d = flight.run_dir
+        self.dir = d
+        self.summary = json.load(open(os.path.join(d, "summary.json"))) if os.path.exists(os.path.join(d, "summary.json")) else None
+        odom = read_csv(os.path.join(d, "odometry.csv"))
+        # Recorder time 0 on the wall clock (t_s = stamp - t0); the median is immune to rogue rows.
+        offs = sorted(int(r["stamp_ns"]) - float(r["t_s"]) * 1e9 for r in odom[:2000]) if odom else [0]
+        self.t0_ns = offs[len(offs) // 2]
+        self.status = [(float(r["t_s"]), r) for r in read_csv(os.path.join(d, "relay_status.csv"))]
+        self.timing = sorted(((float(r["t_s"]), r) for r in read_csv(os.path.join(d, "loop_timing.csv"))),
+                             key=lambda x: x[0])
+        # Rows far off the reference are a rogue's implausible odometry that the recorder also logged
+        # (it trusts the wire); the vehicle cannot be 100 m off within a 20 s flight.
+        track = [(float(r["t_s"]), float(r["error_m"])) for r in read_csv(os.path.join(d, "tracking.csv"))]
+        self.polluted = sum(1 for _, e in track if e > 100.0)
+        self.track = sorted(((t, e) for t, e in track if e <= 100.0), key=lambda x: x[0])
+        self.att = [(float(r["t_s"]), r) for r in read_csv(os.path.join(d, "attitude_command.csv"))]
+
+    def t(self, label):
+        """Recorder time [s] of the suite's event `label` (first match)."""
+        for l, ns in self.flight.events:
+            if l == label:
+                return (ns - self.t0_ns) / 1e9
+        raise KeyError(label)
+
+    def t_wall(self, ns):
+        return (ns - self.t0_ns) / 1e9
+
+    def window(self, t_from, t_to):
+        w = {}
+        gaps = [(b[0] - a[0]) * 1e3 for a, b in zip(self.timing, self.timing[1:]) if b[0] >= t_from and a[0] <= t_to]
+        w["gap_ms"] = max(gaps) if gaps else float("inf")
+        errs = [e for t, e in self.track if t_from <= t <= t_to]
+        w["max_error_m"] = max(errs) if errs else float("nan")
+        w["rms_error_m"] = math.sqrt(sum(e * e for e in errs) / len(errs)) if errs else float("nan")
+        seq = []
+        for t, r in self.status:
+            if t_from <= t <= t_to and (not seq or seq[-1] != r["state"]):
+                seq.append(r["state"])
+        w["states"] = seq
+        rows = [r for t, r in self.status if t_from <= t <= t_to]
+        w["final_state"] = rows[-1]["state"] if rows else "?"
+        w["first"], w["last"] = (rows[0], rows[-1]) if rows else ({}, {})
+        w["controllers"] = sorted({r["active_controller"] for r in rows if r["active_controller"]})
+        # Time from t_from until NOMINAL again after having left it.
+        left, back = None, None
+        for t, r in self.status:
+            if t < t_from or t > t_to:
+                continue
+            if r["state"] != "NOMINAL" and left is None:
+                left = t
+            if left is not None and r["state"] == "NOMINAL":
+                back = t
+                break
+        w["recovery_s"] = (back - t_from) if back is not None else (0.0 if left is None else float("inf"))
+        return w
+
+    def baseline(self):
+        """The fault-free stretch after the ramp-in and before the first fault: (clean, description).
+        A gap or a COAST there means the host starved the loop (other load), not that a fault did."""
+        settle = (self.summary or {}).get("tracking", {}).get("settle_s", 6.0)
+        times = [self.t_wall(ns) for _, ns in self.flight.events]
+        if not times or min(times) - settle < 1.0:
+            return True, "no baseline"
+        w = self.window(settle + 1.0, min(times) - 0.05)
+        clean = w["states"] == ["NOMINAL"] and w["gap_ms"] <= 100
+        return clean, f"baseline {fmt(min(times) - settle - 1.05, 1)} s before the first fault: states {w['states']}, " \
+                      f"max gap {fmt(w['gap_ms'], 0)} ms"
+
+    def delta(self, t_from, t_to, column):
+        rows = [r for t, r in self.status if t_from <= t <= t_to]
+        return int(rows[-1][column]) - int(rows[0][column]) if len(rows) >= 2 else 0
+
+
+# ---------------------------------------------------------------------------------------------------
+# Checks and the table
+# ---------------------------------------------------------------------------------------------------
+class Case:
+    def __init__(self, fault, flight_name):
+        self.fault, self.flight, self.checks, self.row = fault, flight_name, [], {}
+
+    def check(self, what, value, ok, bound):
+        self.checks.append((what, value, bool(ok), bound))
+
+    @property
+    def ok(self):
+        return bool(self.checks) and all(c[2] for c in self.checks)
+
+
+def fmt(v, nd=3):
+    if isinstance(v, float):
+        if math.isnan(v):
+            return "-"
+        if math.isinf(v):
+            return "inf"
+        return f"{v:.{nd}f}"
+    return str(v)
+
+
+def add_row(case, w, recovered, note=""):
+    case.row = {"fault": case.fault, "gap_ms": w["gap_ms"], "max_error_m": w["max_error_m"],
+                "states": " > ".join(w["states"]), "recovered": "yes" if recovered else "no", "note": note,
+                "ok": None}
+
+
+def table(cases):
+    head = "| fault | command gap [ms] | max error [m] | relay states visited | recovered | notes | result |"
+    lines = [head, "|---|---:|---:|---|---|---|---|"]
+    for c in cases:
+        r = c.row or {"fault": c.fault, "gap_ms": float("nan"), "max_error_m": float("nan"), "states": "-",
+                      "recovered": "-", "note": "did not run"}
+        lines.append(f"| {r['fault']} | {fmt(r['gap_ms'], 0)} | {fmt(r['max_error_m'])} | {r['states']} | "
+                     f"{r['recovered']} | {r['note']} | {'pass' if c.ok else 'FAIL'} |")
+    return "\n".join(lines)
+
+
+# ---------------------------------------------------------------------------------------------------
+# Flights
+# ---------------------------------------------------------------------------------------------------
+def ds_vars(base):
+    return {"DS_PORT": str(base), "DS_PORT_B": str(base + 1), "DISCOVERY": f"127.0.0.1:{base};127.0.0.1:{base + 1}"}
+
+
+def fly_standby(suite):
+    """kill -9 the primary with a standby running; then a discovery server dies and a component restarts."""
+    f = Flight(suite, "standby", "standby.launch.yaml",
+               dict(ds_vars(DS_BASE), TRAJECTORY="circle", RESTART_DELAY_S="0.2", DS_RESTART_DELAY_S="30"), 30)
+    f.start()
+    t_nom = f.wait_nominal()
+    base = t_nom + 7.0  # ramp-in (5 s + 0.5 s start delay) done
+    f.sleep_until(base)
+    f.signal("mpc-a", signal.SIGKILL, "kill -9 mpc-a")
+    # mpc-a comes back (restart: on-failure) and, stronger, takes ownership back.
+    f.wait_for("mpc-a restarted", lambda: f.restarts.get("mpc-a", 0) >= 1, 10)
+    f.sleep_until(base + 6.0)
+    f.signal("discovery0", signal.SIGKILL, "kill -9 discovery server 0")
+    f.sleep_until(base + 7.0)
+    f.signal("mpc-b", signal.SIGKILL, "kill -9 mpc-b")
+    f.wait_for("mpc-b restarted", lambda: f.restarts.get("mpc-b", 0) >= 1, 10)
+    f.wait_for("mpc-b ready again", lambda: f.line_after(r"mpc-b is ready", f.events[-1][1]), 15)
+    f.sleep_until(max(time.time() + 2.0, base + 11.0))
+    f.signal("mpc-a", signal.SIGKILL, "kill -9 mpc-a again")
+    return f
+
+
+def check_standby(f, run):
+    cases = []
+    c = Case("kill -9 primary MPC, standby running", "standby")
+    t = run.t("kill -9 mpc-a")
+    w = run.window(t, t + 4.0)
+    after = run.window(t + 0.3, t + 1.0)
+    add_row(c, w, w["final_state"] == "NOMINAL",
+            f"controller_switches {w['first'].get('controller_switches', '?')} -> {w['last'].get('controller_switches', '?')}"
+            f" (to mpc-b, back to the restarted mpc-a); played {', '.join(w['controllers'])}")
+    c.check("command gap [ms]", fmt(w["gap_ms"], 1), w["gap_ms"] <= 100, "<= 100")
+    c.check("relay states", w["states"], set(w["states"]) <= {"NOMINAL", "COAST"}, "only NOMINAL/COAST")
+    c.check("max error [m]", fmt(w["max_error_m"]), w["max_error_m"] <= 0.2, "<= 0.2")
+    c.check("standby played after the kill", after["controllers"], "mpc-b" in after["controllers"], "mpc-b")
+    n = run.delta(t - 0.5, t + 4.0, "controller_switches")
+    c.check("controller switches", n, n >= 1, ">= 1")
+    cases.append(c)
+
+    c = Case("kill a discovery server (1 of 2), restart a component (mpc-b), fail over to it", "standby")
+    t_ds = run.t("kill -9 discovery server 0")
+    t_k = run.t("kill -9 mpc-a again")
+    w = run.window(t_ds, t_k + 3.0)
+    after = run.window(t_k + 0.3, t_k + 1.0)
+    wk = run.window(t_k, t_k + 2.0)
+    add_row(c, w, w["final_state"] == "NOMINAL",
+            f"mpc-b restarted with server 1 only; after mpc-a's 2nd kill the relay played {', '.join(after['controllers'])}"
+            f" (gap {fmt(wk['gap_ms'], 0)} ms)")
+    c.check("relay states", w["states"], set(w["states"]) <= {"NOMINAL", "COAST"}, "only NOMINAL/COAST")
+    c.check("rejoined replica plays", after["controllers"], "mpc-b" in after["controllers"], "mpc-b")
+    c.check("max error [m]", fmt(w["max_error_m"]), w["max_error_m"] <= 0.2, "<= 0.2")
+    c.check("command gap at that failover [ms]", fmt(wk["gap_ms"], 1), wk["gap_ms"] <= 100, "<= 100")
+    c.check("launcher exit", f.rc, f.rc == 0, "0")
+    cases.append(c)
+    return cases
+
+
+def mpc_cmd(controller, strength, port):
+    return ["edgefly-mpc", "--config", os.path.join(CFG, "mpc.yaml"), "--set", "exclusive_ownership=true",
+            "--set", f"ownership_strength={strength}", "--set", f"controller_id={controller}", "--metrics-port", str(port)]
+
+
+def fly_upgrade(suite):
+    """Zero downtime: mpc-b (new version, strength 30) starts beside mpc-a (10), takes over, mpc-a stops."""
+    f = Flight(suite, "upgrade", "resilience-robot.yaml", dict(ds_vars(DS_BASE + 2), TRAJECTORY="circle"), 24)
+    f.start()
+    f.wait_for("relay ready", lambda: "relay" in f.ready, 30)
+    f.spawn("mpc-a", mpc_cmd("mpc-a", 10, METRICS["mpc"]))
+    t_nom = f.wait_nominal()
+    base = t_nom + 7.0
+    f.sleep_until(base)
+    f.spawn("mpc-b", mpc_cmd("mpc-b", 30, METRICS["mpc-b"]))
+    f.wait_for("relay plays mpc-b", lambda: metric(scrape(METRICS["relay"]), "edgefly_relay_active_controller",
+                                                    controller="mpc-b") == 1.0, 15)
+    f.event("relay plays mpc-b")
+    f.sleep_until(time.time() + 2.0)
+    f.signal("mpc-a", signal.SIGTERM, "SIGTERM mpc-a")
+    f.extra["mpc-a"].wait(timeout=10)
+    return f
+
+
+def check_upgrade(f, run):
+    c = Case("zero-downtime upgrade: start mpc-b (strength 30) beside mpc-a (10), stop mpc-a", "upgrade")
+    t1, t2 = run.t("start mpc-b"), run.t("SIGTERM mpc-a")
+    w = run.window(t1, t2 + 3.0)
+    end = run.window(t2 + 0.5, t2 + 3.0)
+    add_row(c, w, w["final_state"] == "NOMINAL",
+            f"relay played mpc-b {run.t('relay plays mpc-b') - t1:.1f} s after its start; mpc-a stopped by SIGTERM")
+    c.check("relay states", w["states"], w["states"] == ["NOMINAL"], "NOMINAL only")
+    c.check("command gap [ms]", fmt(w["gap_ms"], 1), w["gap_ms"] <= 100, "<= 100")
+    c.check("max error [m]", fmt(w["max_error_m"]), w["max_error_m"] <= 0.2, "<= 0.2")
+    c.check("played at the end", end["controllers"], end["controllers"] == ["mpc-b"], "mpc-b")
+    c.check("old version exit code", f.extra["mpc-a"].returncode, f.extra["mpc-a"].returncode == 0, "0 (clean stop)")
+    c.check("launcher exit", f.rc, f.rc == 0, "0")
+    return [c]
+
+
+# The plan covers N dt = 1 s; playing 0.8 s of it before FALLBACK rides through a 0.5 s outage (the
+# relay's default 0.5 s would fall back on about every other one). Used by every flight below.
+COAST = "failsafe.coast_max_s=0.8"
+ROGUE_S = 5.0
+ROGUE_WARMUP_S = 1.2
+
+
+def fly_single(suite):
+    """One MPC: SIGSTOP 2 s; kill -9 and launcher restart; then a rogue floods garbage at 1 kHz."""
+    f = Flight(suite, "single", "resilience-single.yaml",
+               dict(ds_vars(DS_BASE + 4), TRAJECTORY="circle", RESTART_DELAY_S="1", RELAY_SET=COAST,
+                    # The MPC's own odometry-age check off: the work it queued while hung then reaches the
+                    # relay after SIGCONT, and the relay's check (the one guarding the vehicle) is exercised.
+                    MPC_SET="max_odom_age_s=0"), 38)
+    f.start()
+    t_nom = f.wait_nominal()
+    base = t_nom + 7.0
+    f.sleep_until(base)
+    f.signal("mpc", signal.SIGSTOP, "SIGSTOP mpc")
+    f.sleep_until(base + 2.0)
+    f.signal("mpc", signal.SIGCONT, "SIGCONT mpc")
+    f.sleep_until(base + 9.0)
+    f.signal("mpc", signal.SIGKILL, "kill -9 mpc")
+    f.wait_for("mpc restarted", lambda: f.restarts.get("mpc", 0) >= 1, 10)
+    f.sleep_until(base + 17.0)
+    f.data["before"] = {"relay": scrape_list(METRICS["relay"]), "mpc": scrape_list(METRICS["mpc"])}
+    f.data["rogue_report"] = os.path.join(f.run_dir, "rogue.json")
+    f.spawn("rogue", ["edgefly-rogue", "--set", "rate_hz=1000", "--set", "impersonate=mpc-a",
+                      "--set", f"report={f.data['rogue_report']}", "--set", f"warmup_s={ROGUE_WARMUP_S}",
+                      "--duration", str(ROGUE_S + ROGUE_WARMUP_S)])
+    f.extra["rogue"].wait(timeout=ROGUE_S + 20)
+    f.event("rogue done")
+    time.sleep(0.5)
+    f.data["after"] = {"relay": scrape_list(METRICS["relay"]), "mpc": scrape_list(METRICS["mpc"])}
+    f.data["restarts_after_rogue"] = f.restarts.get("mpc", 0)
+    return f
+
+
+def scrape_list(port):
+    s = scrape(port)
+    return [[n, list(l), v] for (n, l), v in s.items()] if s else None
+
+
+def unlist(x):
+    return {(n, tuple(tuple(i) for i in l)): v for n, l, v in x} if x else None
+
+
+def check_single(f, run):
+    cases = []
+    c = Case("SIGSTOP the only MPC 2 s (hung), then SIGCONT", "single")
+    t_stop, t_cont = run.t("SIGSTOP mpc"), run.t("SIGCONT mpc")
+    w = run.window(t_stop, t_stop + 7.0)
+    stale = run.delta(t_cont - 0.1, t_cont + 1.5, "rejected_stale") + run.delta(t_cont - 0.1, t_cont + 1.5, "rejected_order")
+    applied_old = [float(r["rtt_ms"]) for t, r in run.timing if t_cont <= t <= t_cont + 2.0 and float(r["rtt_ms"]) > 200.0]
+    add_row(c, w, w["final_state"] == "NOMINAL" and w["recovery_s"] < 6.0,
+            f"NOMINAL again {w['recovery_s']:.2f} s after SIGSTOP; {stale} stale/out-of-order commands rejected after "
+            f"SIGCONT (MPC's own age check off)")
+    c.check("relay states", w["states"], {"COAST", "FALLBACK"} <= set(w["states"]), "COAST and FALLBACK")
+    c.check("max error [m]", fmt(w["max_error_m"]), w["max_error_m"] <= 1.0, "<= 1.0")
+    c.check("NOMINAL again", w["final_state"], w["final_state"] == "NOMINAL", "NOMINAL")
+    c.check("stale commands after the pause rejected", stale, stale > 0, "> 0 (rejected.stale + rejected.order)")
+    c.check("no command older than validation.max_age_s applied", len(applied_old), not applied_old, "0")
+    cases.append(c)
+
+    c = Case("kill -9 the only MPC (launcher restarts it)", "single")
+    t = run.t("kill -9 mpc")
+    w = run.window(t, t + 7.0)
+    add_row(c, w, w["final_state"] == "NOMINAL" and w["recovery_s"] < 6.0,
+            f"NOMINAL again {w['recovery_s']:.2f} s after the kill (launcher restart_delay_s 1)")
+    c.check("relay states", w["states"], {"COAST", "FALLBACK"} <= set(w["states"]), "COAST and FALLBACK")
+    c.check("max error [m]", fmt(w["max_error_m"]), w["max_error_m"] <= 1.0, "<= 1.0")
+    c.check("NOMINAL again", w["final_state"], w["final_state"] == "NOMINAL", "NOMINAL")
+    cases.append(c)
+
+    c = Case("rogue writer: garbage commands + odometry, 1 kHz each", "single")
+    report = f.data.get("rogue_report", "")
+    rep = json.load(open(report)) if os.path.exists(report) else None
+    before = {k: unlist(v) for k, v in f.data.get("before", {}).items()}
+    after = {k: unlist(v) for k, v in f.data.get("after", {}).items()}
+    t_r0, t_r1 = run.t("start rogue") + ROGUE_WARMUP_S, run.t("rogue done")
+    w = run.window(t_r0, t_r1 + 1.0)
+
+    def d(proc, name, **labels):
+        return metric(after.get(proc), name, **labels) - metric(before.get(proc), name, **labels)
+
+    c.check("rogue report", report, rep is not None, "written")
+    rej = {}
+    if rep:
+        sent = rep["commands"]["by_expected_reason"]
+        for k in ("nonfinite", "stale", "order", "range", "coverage"):
+            rej[k] = int(d("relay", "edgefly_relay_commands_rejected_total", reason=k))
+        # nonfinite and range cannot turn into another reason; stale/order/coverage can (a replay delayed
+        # past validation.max_age_s is stale, not out of order), so those three are checked together.
+        for k in ("nonfinite", "range"):
+            c.check(f"relay commands rejected.{k} (rogue sent {sent.get(k, 0)})", rej[k], rej[k] >= 0.9 * sent.get(k, 0),
+                    ">= 90 % of sent")
+        n = sum(sent.get(k, 0) for k in ("stale", "order", "coverage"))
+        got = rej["stale"] + rej["order"] + rej["coverage"]
+        c.check(f"relay commands rejected.stale+order+coverage (rogue sent {n})", got, got >= 0.9 * n, ">= 90 % of sent")
+        n, got = rep["commands"]["total"], sum(rej.values())
+        c.check(f"relay commands rejected, all reasons (rogue sent {n})", got, got >= 0.9 * n, ">= 90 % of sent")
+        sent = rep["odometry"]["by_expected_reason"]
+        for k in ("nonfinite", "order", "range"):
+            got = d("mpc", "edgefly_mpc_odom_rejected_total", reason=k)
+            c.check(f"mpc odometry rejected.{k} (rogue sent {sent.get(k, 0)})", int(got), got >= 0.9 * sent.get(k, 0),
+                    ">= 90 % of sent")
+        n = rep["odometry"]["total"]
+        got = d("relay", "edgefly_relay_odom_rejected")
+        c.check(f"relay odometry rejected (rogue sent {n})", int(got), got >= 0.9 * n, ">= 90 % of sent")
+        acc, solves = d("relay", "edgefly_relay_commands_accepted_total"), d("mpc", "edgefly_mpc_solves_total")
+        c.check("relay accepted <= genuine MPC solves", f"{int(acc)} <= {int(solves)}", acc <= solves, "no rogue command accepted")
+    # What reached the vehicle: the relay's output, every sample finite and within vehicle.* limits.
+    outs = [r for t, r in run.att if t_r0 <= t <= t_r1]
+    bad = [r for r in outs
+           if not all(math.isfinite(float(r[k])) for k in ("roll_rad", "pitch_rad", "yaw_rate_rad_s", "thrust_n"))
+           or abs(float(r["roll_rad"])) > 0.6 + 1e-9 or abs(float(r["pitch_rad"])) > 0.6 + 1e-9
+           or not (2.0 * 1.5 - 1e-6 <= float(r["thrust_n"]) <= 20.0 * 1.5 + 1e-6)]
+    c.check("relay outputs during the flood", f"{len(outs)} samples, {len(bad)} bad", bool(outs) and not bad,
+            "all finite, within limits")
+    c.check("relay states", w["states"], set(w["states"]) <= {"NOMINAL", "COAST"}, "only NOMINAL/COAST")
+    c.check("max error [m]", fmt(w["max_error_m"]), w["max_error_m"] <= 0.2, "<= 0.2")
+    c.check("no crash: MPC restarts during the flood", f.data.get("restarts_after_rogue", 0) - 1,
+            f.data.get("restarts_after_rogue", 0) == 1, "0")
+    c.check("rogue exit code", f.extra["rogue"].returncode, f.extra["rogue"].returncode == 0, "0")
+    c.check("launcher exit", f.rc, f.rc == 0, "0 (no process died)")
+    add_row(c, w, w["final_state"] == "NOMINAL",
+            f"{rep['commands']['total'] if rep else '?'} commands + {rep['odometry']['total'] if rep else '?'} odometry "
+            f"sent; relay rejected {rej}; {run.polluted} rogue odometry rows kept out of the error")
+    cases.append(c)
+    return cases
+
+
+OUTAGE_START_S = 14.0  # on the emulator's clock: well after the ramp-in
+
+
+def fly_outage(suite, outage_s, name):
+    f = Flight(suite, name, "resilience-link.yaml",
+               dict(OUTAGE_START_S=str(OUTAGE_START_S), OUTAGE_S=str(outage_s), RELAY_SET=COAST,
+                    TRAJECTORY="circle"), 24)
+    f.data["outage_s"] = outage_s
+    f.start()
+    f.wait_for("link started", lambda: f.line_after(r"\| started link"), 20)
+    f.events.append(("outage", f.line_after(r"\| started link") + int(OUTAGE_START_S * 1e9)))
+    return f
+
+
+def check_outage(f, run):
+    outage_s = f.data["outage_s"]
+    c = Case(f"link outage {outage_s} s, both directions", f.name)
+    t = run.t("outage")
+    w = run.window(t, t + outage_s + 4.0)
+    add_row(c, w, w["final_state"] == "NOMINAL",
+            f"NOMINAL again {w['recovery_s']:.2f} s after the outage began; failsafe.coast_max_s 0.8 (the plan covers 1 s)")
+    c.check("outage after the ramp-in", fmt(t, 1), t >= 8.0, ">= 8 s (recorder time)")
+    if outage_s < 0.8:
+        c.check("relay states (ride-through)", w["states"], set(w["states"]) <= {"NOMINAL", "COAST"}, "only NOMINAL/COAST")
+        c.check("max error [m]", fmt(w["max_error_m"]), w["max_error_m"] <= 0.3, "<= 0.3")
+    else:
+        c.check("relay states", w["states"], "FALLBACK" in w["states"] and "LAND" not in w["states"], "FALLBACK, no LAND")
+    c.check("command gap [ms]", fmt(w["gap_ms"], 0), w["gap_ms"] >= outage_s * 1e3 * 0.8,
+            f">= {outage_s * 800:.0f} (the outage happened)")
+    c.check("NOMINAL again", w["final_state"], w["final_state"] == "NOMINAL", "NOMINAL")
+    c.check("launcher exit", f.rc, f.rc == 0, "0")
+    return [c]
+
+
+def fly_lossy(suite):
+    f = Flight(suite, "lossy", "resilience-link.yaml",
+               dict(LOSS_PCT="20", JITTER_MS="50", DISTRIBUTION="normal", RELAY_SET2="validation.max_age_s=0.4",
+                    RELAY_SET=COAST, TRAJECTORY="circle"), 38)
+    f.start()
+    return f
+
+
+def check_lossy(f, run):
+    c = Case("20 % loss + 50 ms jitter both ways, 30 s after the ramp", "lossy")
+    s = run.summary or {}
+    rms = s.get("tracking", {}).get("rms_error_after_ramp_m", float("nan"))
+    settle = s.get("tracking", {}).get("settle_s", 6.0)
+    w = run.window(settle, 1e9)
+    rtt = s.get("timing", {}).get("rtt_ms", {})
+    add_row(c, w, w["final_state"] == "NOMINAL",
+            f"RMS {fmt(rms)} m; RTT median {fmt(rtt.get('median', float('nan')), 1)} ms, p99 "
+            f"{fmt(rtt.get('p99', float('nan')), 1)} ms; relay rejected {s.get('relay', {}).get('rejected')}; "
+            f"validation.max_age_s 0.4")
+    c.check("RMS error after ramp [m]", fmt(rms), rms <= 0.15, "<= 0.15")
+    c.check("flight after the ramp [s]", fmt(s.get("duration_s", 0) - settle, 1), s.get("duration_s", 0) - settle >= 29, ">= 29")
+    c.check("no LAND", w["states"], "LAND" not in w["states"], "never LAND")
+    c.check("launcher exit", f.rc, f.rc == 0, "0")
+    return [c]
+
+
+# name: [(fly, check), ...] -- one flight each
+FLIGHTS = {
+    "standby": [(fly_standby, check_standby)],
+    "upgrade": [(fly_upgrade, check_upgrade)],
+    "single": [(fly_single, check_single)],
+    "outage": [(lambda s: fly_outage(s, 0.5, "outage-short"), check_outage),
+               (lambda s: fly_outage(s, 3.0, "outage-long"), check_outage)],
+    "lossy": [(fly_lossy, check_lossy)],
+}
+CHECKS = {"standby": check_standby, "upgrade": check_upgrade, "single": check_single, "outage-short": check_outage,
+          "outage-long": check_outage, "lossy": check_lossy}
+
+
+class Suite:
+    def __init__(self, bin_dir, verbose, nice):
+        self.bin, self.verbose, self.nice = bin_dir, verbose, nice
+
+    def renice(self):
+        """In the child before exec: the flight's processes (and everything the launcher starts) run at
+        this niceness, so compilers sharing the CI runner do not starve the 100 Hz loop. The faults are
+        what is under test here, not the neighbours' builds."""
+        if self.nice:
+            try:
+                os.nice(self.nice)
+            except OSError:
+                pass  # not permitted (not root): run at the default priority
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--bin", default=os.environ.get("EDGEFLY_BIN", os.path.join(ROOT, "build", "bin")))
+    ap.add_argument("--only", default=os.environ.get("RESILIENCE_ONLY", ",".join(FLIGHTS)))
+    ap.add_argument("--out", help="also write the table (markdown) and the checks (JSON next to it)")
+    ap.add_argument("--verbose", action="store_true", help="echo every launcher line")
+    ap.add_argument("--nice", type=int, default=int(os.environ.get("RESILIENCE_NICE", "-10" if os.geteuid() == 0 else "0")),
+                    help="niceness of the flight's processes (default -10 as root, else 0; 0 = as the suite)")
+    ap.add_argument("--recheck", nargs="*", metavar="RUN_DIR", help="re-run the checks on finished flights' run folders")
+    ap.add_argument("--wait-ports-s", type=float, default=float(os.environ.get("RESILIENCE_WAIT_PORTS_S", "300")))
+    a = ap.parse_args()
+    for exe in ([] if a.recheck else ["edgefly-launch", "edgefly-mpc", "edgefly-command-relay", "edgefly-rogue", "edgefly-link-emulator"]):
+        if not os.access(os.path.join(a.bin, exe), os.X_OK):
+            print(f"resilience: {exe} not found in {a.bin} (build it, or pass --bin / EDGEFLY_BIN)")
+            return 2
+    suite = Suite(os.path.abspath(a.bin), a.verbose, a.nice)
+    cases = []
+    t_start = time.time()
+    if a.recheck:
+        for d in a.recheck:
+            f = Flight.load(suite, os.path.abspath(d))
+            cases += CHECKS[f.name](f, Run(f))
+    for name in ([] if a.recheck else a.only.split(",")):
+        for fly, check in FLIGHTS[name]:
+            for attempt in (1, 2):
+                wait_quiet(sorted(set(METRICS.values())), a.wait_ports_s)
+                t0 = time.time()
+                f, got, retry = None, [], None
+                try:
+                    f = fly(suite)
+                    run = f.finish()
+                    got = check(f, run)
+                    clean, why = run.baseline()
+                    if not all(c.ok for c in got) and not clean and attempt == 1:
+                        retry = why
+                except Exception as e:  # a flight that cannot run or be checked is a failed case in the table
+                    if f is not None and f.launcher is not None and f.launcher.poll() is None:
+                        f.launcher.send_signal(signal.SIGTERM)
+                        f.launcher.wait(timeout=30)
+                    c = Case(f"{name}: flight failed ({type(e).__name__}: {e})", name)
+                    c.check("flight", str(e), False, "runs")
+                    got = [c]
+                log(f"{name}: {time.time() - t0:.0f} s")
+                if retry:
+                    # Only when the fault-free part of the flight was already disturbed: the host, not
+                    # the fault, decided the outcome. Once; a second failure stands.
+                    log(f"{name}: failed with a disturbed {retry}: flying it once more")
+                    continue
+                if attempt == 2:
+                    for c in got:
+                        c.row["note"] = (c.row.get("note", "") + " (second flight: the first one's baseline was disturbed)").strip()
+                cases += got
+                break
+    print()
+    for c in cases:
+        print(f"{'PASS' if c.ok else 'FAIL'} {c.fault}")
+        for what, value, ok, bound in c.checks:
+            print(f"   {'ok  ' if ok else 'FAIL'} {what}: {value} ({bound})")
+    print()
+    print(table(cases))
+    print(f"\nresilience: {sum(c.ok for c in cases)}/{len(cases)} cases passed in {time.time() - t_start:.0f} s")
+    if a.out:
+        os.makedirs(os.path.dirname(os.path.abspath(a.out)), exist_ok=True)
+        with open(a.out, "w") as fh:
+            fh.write(table(cases) + "\n")
+        with open(os.path.splitext(a.out)[0] + ".json", "w") as fh:
+            json.dump([{"fault": c.fault, "flight": c.flight, "ok": c.ok, "row": c.row,
+                        "checks": [{"what": w, "value": str(v), "ok": o, "bound": b} for w, v, o, b in c.checks]}
+                       for c in cases], fh, indent=2, default=str)
+    return 0 if cases and all(c.ok for c in cases) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

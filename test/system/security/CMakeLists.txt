@@ -1,0 +1,15 @@
+# DDS Security tests (docs/security.md): the attacker tool and the tests that use it.
+# Added from test/system/CMakeLists.txt with add_subdirectory(security).
+add_executable(edgefly-sec-rogue ${CMAKE_CURRENT_LIST_DIR}/rogue_main.cpp)
+target_link_libraries(edgefly-sec-rogue PRIVATE edgefly::common edgefly_warnings)
+set_target_properties(edgefly-sec-rogue PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+add_test(NAME system.security.startup_checks COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/startup_checks.sh)
+set_tests_properties(system.security.startup_checks PROPERTIES LABELS "system;security" TIMEOUT 120
+  ENVIRONMENT "EDGEFLY_BIN=${PROJECT_BINARY_DIR}/bin")
+# The flights: one loop at a time on a 2-core host (RUN_SERIAL); capture needs root for tcpdump.
+foreach(mode IN ITEMS circle intruders capture overhead)
+  add_test(NAME system.security.${mode} COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/secure_loop.sh ${mode})
+  set_tests_properties(system.security.${mode} PROPERTIES LABELS "system;security" TIMEOUT 300 RUN_SERIAL TRUE
+    ENVIRONMENT "EDGEFLY_BIN=${PROJECT_BINARY_DIR}/bin")
+endforeach()

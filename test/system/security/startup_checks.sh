@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# The start-up checks of the security material (components/common/src/security.cpp): each broken
+# variant of a valid PKI must stop the process before DDS starts, with exit code 2 and a message
+# that names the problem; the valid PKI must start (exit 0).
+source "$(dirname "$0")/lib.sh"
+pki=$(make_pki)
+domain=66
+
+# variant NAME: a copy of the valid PKI to break
+variant() { rm -rf "$work/$1"; cp -r "$pki" "$work/$1"; echo "$work/$1"; }
+# expect NAME CODE TEXT DIR [ARGS...]: edgefly-sec-rogue (role mpc) exits CODE and prints TEXT
+expect() {
+  local name="$1" code="$2" text="$3" dir="$4"; shift 4
+  local rc=0
+  timeout 30 edgefly-sec-rogue --domain-id $domain --set dds.discovery=simple --set dds.security_dir="$dir" \
+    --set dds.security_role=mpc --duration 1 "$@" > "$work/$name.out" 2>&1 || rc=$?
+  if [ "$rc" != "$code" ] || ! grep -qF -- "$text" "$work/$name.out"; then
+    cat "$work/$name.out" >&2
+    fail "$name: expected exit $code and '$text', got exit $rc"
+  fi
+  ok "$name: exit $rc, '$(grep -F -- "$text" "$work/$name.out" | head -1 | cut -c1-150)...'"
+}
+resign() { openssl smime -sign -text -in "$1/$2.xml" -out "$1/$2.smime" -signer "$1/ca_cert.pem" -inkey "$1/private/ca_key.pem"; }
+
+echo "startup checks:"
+expect valid 0 "rogue summary" "$pki"
+
+d=$(variant order)
+sed -i 's|<subject_name>CN=mpc,O=edgefly,C=SE</subject_name>|<subject_name>C=SE, O=edgefly, CN=mpc</subject_name>|' "$d/mpc_permissions.xml"
+resign "$d" mpc_permissions
+expect subject_order 2 "in the wrong order" "$d"
+
+d=$(variant other_ca_cert)
+cp "$pki/other_ca/mpc_cert.pem" "$pki/other_ca/mpc_key.pem" "$d/"
+expect other_ca_cert 2 "does not verify against the identity CA" "$d"
+
+d=$(variant key_mismatch)
+cp "$pki/recorder_key.pem" "$d/mpc_key.pem"
+expect key_mismatch 2 "does not match the identity certificate" "$d"
+
+d=$(variant expired)
+cat > "$work/ca.cnf" <<CNF
+[ca]
+default_ca = edgefly
+[edgefly]
+database = $work/index.txt
+new_certs_dir = $work
+serial = $work/serial
+default_md = sha256
+policy = any
+[any]
+commonName = supplied
+CNF
+: > "$work/index.txt"; echo 01 > "$work/serial"
+openssl req -new -key "$d/mpc_key.pem" -subj "/C=SE/O=edgefly/CN=mpc" -out "$work/mpc.csr"
+openssl ca -config "$work/ca.cnf" -batch -notext -preserveDN -cert "$d/ca_cert.pem" -keyfile "$d/private/ca_key.pem" \
+  -startdate 20200101000000Z -enddate 20200102000000Z -in "$work/mpc.csr" -out "$d/mpc_cert.pem" 2>/dev/null
+expect expired_cert 2 "expired on" "$d"
+
+d=$(variant unsigned)
+cp "$pki/other_ca/mpc_permissions.smime" "$d/mpc_permissions.smime"
+expect permissions_other_signer 2 "signature does not verify with the permissions CA" "$d"
+
+expect missing_role 2 "identities in" "$pki" --set dds.security_role=nobody
+
+# A non-file:// URI from an XML profile (security properties in FASTRTPS_DEFAULT_PROFILES_FILE).
+cat > "$work/profile.xml" <<XML
+<?xml version="1.0" encoding="UTF-8"?>
+<profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <participant profile_name="secure" is_default_profile="true">
+    <rtps>
+      <propertiesPolicy>
+        <properties>
+          <property><name>dds.sec.auth.plugin</name><value>builtin.PKI-DH</value></property>
+          <property><name>dds.sec.auth.builtin.PKI-DH.identity_ca</name><value>file:$pki/ca_cert.pem</value></property>
+          <property><name>dds.sec.auth.builtin.PKI-DH.identity_certificate</name><value>file://$pki/mpc_cert.pem</value></property>
+          <property><name>dds.sec.auth.builtin.PKI-DH.private_key</name><value>file://$pki/mpc_key.pem</value></property>
+          <property><name>dds.sec.access.plugin</name><value>builtin.Access-Permissions</value></property>
+          <property><name>dds.sec.access.builtin.Access-Permissions.permissions_ca</name><value>file://$pki/ca_cert.pem</value></property>
+          <property><name>dds.sec.access.builtin.Access-Permissions.governance</name><value>file://$pki/governance.smime</value></property>
+          <property><name>dds.sec.access.builtin.Access-Permissions.permissions</name><value>file://$pki/mpc_permissions.smime</value></property>
+          <property><name>dds.sec.crypto.plugin</name><value>builtin.AES-GCM-GMAC</value></property>
+        </properties>
+      </propertiesPolicy>
+    </rtps>
+  </participant>
+</profiles>
+XML
+FASTRTPS_DEFAULT_PROFILES_FILE="$work/profile.xml" expect non_file_uri 2 "is not a file:// URI" none
+echo "startup_checks: all passed"
