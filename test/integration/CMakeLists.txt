@@ -19,3 +19,4 @@ foreach(mode IN ITEMS circle failsafe robot)
   set_tests_properties(integration.closed_loop.${mode} PROPERTIES LABELS integration TIMEOUT 200 RUN_SERIAL TRUE
     ENVIRONMENT "EDGEFLY_BIN=${PROJECT_BINARY_DIR}/bin")
 endforeach()
+add_subdirectory(identify)

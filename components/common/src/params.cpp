@@ -292,20 +292,38 @@ std::string Table::markdown() const {
 }
 
 std::string Table::yaml() const {
-  YAML::Node root;
+  // Nested by the dotted path, keys in declaration order within each level.
+  struct Node {
+    std::vector<std::pair<std::string, Node>> children;
+    const Field* field = nullptr;
+    Node& child(const std::string& k) {
+      for (auto& [name, n] : children)
+        if (name == k) return n;
+      children.emplace_back(k, Node{});
+      return children.back().second;
+    }
+  };
+  Node root;
   for (const auto& f : impl_->fields) {
-    YAML::Node value = YAML::Load(value_text(f));
-    std::vector<std::string> parts;
+    Node* n = &root;
     std::stringstream ss(f.key);
-    for (std::string p; std::getline(ss, p, '.');) parts.push_back(p);
-    // yaml-cpp nodes are references: descend by re-assignment.
-    std::vector<YAML::Node> chain{root};
-    for (std::size_t i = 0; i + 1 < parts.size(); ++i) chain.push_back(chain.back()[parts[i]]);
-    chain.back()[parts.back()] = value;
+    for (std::string p; std::getline(ss, p, '.');) n = &n->child(p);
+    n->field = &f;
   }
-  YAML::Emitter e;
-  e << root;
-  return std::string(e.c_str()) + "\n";
+  std::ostringstream out;
+  std::function<void(const Node&, int)> emit = [&](const Node& n, int depth) {
+    for (const auto& [k, child] : n.children) {
+      out << std::string(static_cast<std::size_t>(depth) * 2, ' ') << k << ":";
+      if (child.field) {
+        out << " " << value_text(*child.field) << "\n";
+      } else {
+        out << "\n";
+        emit(child, depth + 1);
+      }
+    }
+  };
+  emit(root, 0);
+  return out.str();
 }
 
 std::string Table::json_schema() const {
