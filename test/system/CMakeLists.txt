@@ -8,3 +8,6 @@ add_test(NAME system.helm.schema COMMAND bash ${PROJECT_SOURCE_DIR}/test/system/
 add_test(NAME system.helm.render COMMAND bash ${PROJECT_SOURCE_DIR}/test/system/helm/render.sh)
 set_tests_properties(system.helm.lint system.helm.schema system.helm.render PROPERTIES LABELS system TIMEOUT 300)
 add_subdirectory(security)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fleet/CMakeLists.txt)
+  add_subdirectory(fleet)
+endif()
