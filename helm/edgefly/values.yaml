@@ -112,7 +112,7 @@ mpc:
   # -- Ownership strength of replica a, b (only with replicas 2); must differ so one is primary.
   ownershipStrengths: [200, 100]
   # -- Config key the strength is passed under (--set KEY=N).
-  ownershipStrengthKey: mpc.ownership_strength
+  ownershipStrengthKey: ownership_strength
   # -- With replicas 2, replica b's metrics port is the vehicle's metricsPort plus this (both may share a node).
   standbyMetricsPortOffset: 100
   # -- Keep replicas a and b on different worker nodes: preferred (best effort) or required.
@@ -214,6 +214,8 @@ simulation:
     # -- Contents of /etc/edgefly/state_publisher.yaml.
     config:
       # -- Log level.
+      # -- The airframe shipped in the image.
+      urdf: /opt/edgefly/share/edgefly/urdf/firefly.urdf
       log_level: info
     # -- Extra `--set key=value` overrides.
     set: {}

@@ -99,9 +99,11 @@ spec:
             - {{ $port | quote }}
             - --set
             - metrics.bind=0.0.0.0
-            - --controller-id
-            - {{ $controllerId }}
+            - --set
+            - {{ printf "controller_id=%s" $controllerId | quote }}
             {{- if $standby }}
+            - --set
+            - exclusive_ownership=true
             - --set
             - {{ printf "%s=%d" $mpc.ownershipStrengthKey (int (index $mpc.ownershipStrengths $idx)) | quote }}
             {{- end }}

@@ -6,7 +6,8 @@
 #   docker-shm  containers/compose.yaml, ipc: host + bringup/dds/profiles.xml (SHM + UDPv4)
 #   docker-udp  containers/compose.yaml, ipc: private + bringup/dds/udp-only.xml (UDPv4 only)
 # RTT = timing.rtt_ms (relay -> MPC -> relay); MPC CPU = us/sy % of one core: per process
-# (/proc/<pid>/stat) for bare, the container's cgroup (cpu.stat) for docker. Noise between runs
+# (/proc/<pid>/stat) for bare, the container's cgroup (cpu.stat) for docker; host% = the whole
+# machine (200 = both cores busy), as a measure of the other load during the run. Noise between runs
 # on this 2-core machine is ~2x (docs/dev); compare ratios within one session. Writes
 # compare.json next to the runs. Needs the bare loop's metrics ports free (9101-9105).
 #   test/system/docker/compare_bare.sh [--skip-bare]
@@ -60,21 +61,22 @@ for arg in sys.argv[2:]:
     name, path = arg.split("=", 1)
     s = json.load(open(path))
     cpu = s.get("cpu", {})
-    # bare: the MPC process; docker: the MPC container's cgroup.
-    src = cpu.get("cgroup", {}).get("mpc") or next(
-        (v for k, v in cpu.get("processes", {}).items() if "mpc" in k), {})
+    # bare: the MPC process (recorder.yaml's cpu.processes); docker: the MPC container's cgroup.
+    src = cpu.get("mpc") if cpu.get("mpc", {}).get("samples") else cpu.get("edgefly-mpc", {})
     t = s["timing"]
     rows.append({"run": name, "rtt_median_ms": t["rtt_ms"]["median"], "rtt_p99_ms": t["rtt_ms"]["p99"],
                  "rtt_count": t["rtt_ms"]["count"], "solve_median_ms": t["solve_ms"]["median"],
                  "mpc_us_pct": src.get("us_pct"), "mpc_sy_pct": src.get("sy_pct"),
+                 "mpc_cpu_source": src.get("kind"), "host_total_pct": cpu.get("host", {}).get("total_pct"),
                  "rms_after_ramp_m": s["tracking"]["rms_error_after_ramp_m"],
                  "final_state": s["relay"]["final_state"], "summary": path})
-fmt = "{:<11} {:>9} {:>9} {:>7} {:>10} {:>8} {:>8} {:>9} {:>8}"
-print(fmt.format("run", "rtt_med", "rtt_p99", "n", "solve_med", "mpc_us%", "mpc_sy%", "rms_m", "final"))
+fmt = "{:<11} {:>9} {:>9} {:>7} {:>10} {:>8} {:>8} {:>8} {:>9} {:>8}"
+print(fmt.format("run", "rtt_med", "rtt_p99", "n", "solve_med", "mpc_us%", "mpc_sy%", "host%", "rms_m", "final"))
 f = lambda v, d=3: "-" if v is None else ("%.*f" % (d, v) if isinstance(v, float) else str(v))
 for r in rows:
     print(fmt.format(r["run"], f(r["rtt_median_ms"]), f(r["rtt_p99_ms"]), r["rtt_count"], f(r["solve_median_ms"]),
-                     f(r["mpc_us_pct"], 1), f(r["mpc_sy_pct"], 1), f(r["rms_after_ramp_m"]), r["final_state"]))
+                     f(r["mpc_us_pct"], 1), f(r["mpc_sy_pct"], 1), f(r["host_total_pct"], 0),
+                     f(r["rms_after_ramp_m"]), r["final_state"]))
 json.dump(rows, open(out, "w"), indent=2)
 print("compare.json:", out)
 PY

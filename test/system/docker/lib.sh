@@ -104,6 +104,11 @@ cleanup() {
     local ids; ids=$(docker ps -aq --filter "label=com.docker.compose.project=$PROJECT" 2>/dev/null || true)
     # shellcheck disable=SC2086
     [ -z "$ids" ] || docker rm -f $ids >/dev/null 2>&1 || true
+    # With ipc: host a SIGKILLed or force-removed participant leaves its Fast DDS shared-memory
+    # segments in the host's /dev/shm. Clean the zombies as uid 10001: it can only remove the
+    # image user's segments, and `fastdds shm clean` leaves those of live processes alone.
+    timeout 30 docker run --rm --label "com.docker.compose.project=$PROJECT" --network host --ipc host \
+      --user 10001:10001 "${EDGEFLY_IMAGE:-$(image_from_env)}" fastdds shm clean > "$WORK/shm-clean.log" 2>&1 || true
     local left; left=$(docker ps -aq --filter "label=com.docker.compose.project=$PROJECT" | wc -l)
     log "cleaned up project $PROJECT ($left container(s) left); run folder $WORK"
   fi
@@ -145,15 +150,16 @@ cgroup_of() {
   echo "$mnt$rel"
 }
 
-# Starts the loop: edge (discovery, MPC), then the recorder (so it sees the flight from its
-# start; it runs until stop_recorder, EDGEFLY_RECORD_S is only a safety bound), then the robot
-# (vehicle, relay, reference; compose orders them by depends_on + health). Sets T_FLIGHT_NS when
-# the reference generator is healthy (= the trajectory is being published).
+# Starts the loop in the launch file's order (bringup/launch/loopback.launch.yaml): edge (discovery,
+# MPC) and robot (vehicle, relay) healthy, then the recorder (it runs until stop_recorder;
+# EDGEFLY_RECORD_S is only a safety bound), then the reference generator, so the recorder sees the
+# flight from its first reference and the CPU averages cover the flight only. Sets T_FLIGHT_NS
+# when the reference generator is healthy (= the trajectory is being published).
 start_loop() {
   export EDGEFLY_RECORD_S=${EDGEFLY_RECORD_S:-300}
-  log "up: discovery mpc (project $PROJECT, domain $EDGEFLY_DOMAIN_ID, discovery :$EDGEFLY_DISCOVERY_PORT, ipc $EDGEFLY_IPC, $EDGEFLY_DDS_PROFILE)"
-  dc up -d discovery mpc > "$WORK/up.log" 2>&1 || { cat "$WORK/up.log"; fail "docker-compose up failed"; }
-  wait_healthy 90 discovery mpc
+  log "up: discovery mpc state-publisher command-relay (project $PROJECT, domain $EDGEFLY_DOMAIN_ID, discovery :$EDGEFLY_DISCOVERY_PORT, ipc $EDGEFLY_IPC, $EDGEFLY_DDS_PROFILE)"
+  dc up -d discovery mpc state-publisher command-relay > "$WORK/up.log" 2>&1 || { cat "$WORK/up.log"; fail "docker-compose up failed"; }
+  wait_healthy 90 discovery mpc state-publisher command-relay
   if [ -n "${WITH_MPC_CGROUP:-}" ]; then
     local cg; cg=$(cgroup_of "$(cid_of mpc)") || fail "no cgroup v2 cpu.stat for the MPC container"
     export EDGEFLY_RECORDER_CPU_CGROUPS="mpc=/host$cg"
@@ -161,9 +167,8 @@ start_loop() {
   fi
   dc up -d --no-deps recorder >> "$WORK/up.log" 2>&1 || { cat "$WORK/up.log"; fail "recorder did not start"; }
   wait_healthy 60 recorder
-  dc up -d state-publisher command-relay reference-generator >> "$WORK/up.log" 2>&1 \
-    || { cat "$WORK/up.log"; fail "the robot side did not start"; }
-  wait_healthy 90 state-publisher command-relay reference-generator
+  dc up -d --no-deps reference-generator >> "$WORK/up.log" 2>&1 || { cat "$WORK/up.log"; fail "the reference generator did not start"; }
+  wait_healthy 60 reference-generator
   T_FLIGHT_NS=$(date +%s%N)
 }
 
@@ -206,7 +211,8 @@ PY
 j() { echo "${S[$1]-missing}"; }
 
 # check NAME VALUE OP BOUND: numeric assertion that prints the number either way.
-CHECK_FAILED=0
+CHECK_FAILED=0  # read by the sourcing test after its checks
+export CHECK_FAILED
 check() {
   if awk -v a="$2" -v op="$3" -v b="$4" 'BEGIN { if (a !~ /^-?[0-9.eE+-]+$/) exit 1;
       ok = (op == "<") ? a < b : (op == "<=") ? a <= b : (op == ">") ? a > b : a >= b; exit !ok }'; then

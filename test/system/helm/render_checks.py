@@ -186,7 +186,7 @@ def check_scenario(name, files):
             want = ["edgefly-mpc", "--config", "/etc/edgefly/mpc.yaml", "--namespace", veh,
                     "--metrics-port", str(port), "--set", "metrics.bind=0.0.0.0"]
             check(cmd[:9] == want, "%s %s: command %s" % (name, n, " ".join(want)))
-            cid = cmd[cmd.index("--controller-id") + 1] if "--controller-id" in cmd else None
+            cid = next((a.split("=", 1)[1] for a in cmd if a.startswith("controller_id=")), None)
             ids.append(cid)
             st = [a for a in cmd if a.startswith(v["mpc"]["ownershipStrengthKey"] + "=")]
             if st:

@@ -129,7 +129,8 @@ class Flight:
 
     def __init__(self, suite, name, launch_file, variables, duration_s):
         self.suite, self.name, self.duration_s = suite, name, duration_s
-        self.run_name = f"res-{name}-{os.getpid()}"
+        suite.flights += 1
+        self.run_name = f"res-{name}-{os.getpid()}-{suite.flights}"
         self.run_dir = os.path.join(ROOT, "runs", self.run_name)
         self.launch_file = os.path.join(LAUNCH, launch_file)
         self.variables = dict({k: str(v) for k, v in PORT_VARS.items()}, **variables, DURATION=str(duration_s),
@@ -381,10 +382,20 @@ def fmt(v, nd=3):
     return str(v)
 
 
+def states_text(seq):
+    """A state sequence for the table; long flickering ones (lossy link) as the states and a count."""
+    if len(seq) <= 7:
+        return " > ".join(seq)
+    order = []
+    for st in seq:
+        if st not in order:
+            order.append(st)
+    return f"{', '.join(order)} ({len(seq) - 1} changes)"
+
+
 def add_row(case, w, recovered, note=""):
     case.row = {"fault": case.fault, "gap_ms": w["gap_ms"], "max_error_m": w["max_error_m"],
-                "states": " > ".join(w["states"]), "recovered": "yes" if recovered else "no", "note": note,
-                "ok": None}
+                "states": states_text(w["states"]), "recovered": "yes" if recovered else "no", "note": note}
 
 
 def table(cases):
@@ -651,27 +662,36 @@ def fly_outage(suite, outage_s, name):
 def check_outage(f, run):
     outage_s = f.data["outage_s"]
     c = Case(f"link outage {outage_s} s, both directions", f.name)
-    t = run.t("outage")
+    # The emulator schedules the outage on its own clock (OUTAGE_START_S after it started, a few
+    # hundred ms after the launcher printed "started link"): take the largest command gap near there.
+    t_est = run.t("outage")
+    near = [(b[0] - a[0], a[0]) for a, b in zip(run.timing, run.timing[1:]) if t_est - 1.0 <= a[0] <= t_est + 2.0]
+    gap_s, t = max(near) if near else (0.0, t_est)
     w = run.window(t, t + outage_s + 4.0)
+    back = next((tt for tt, r in run.status if tt >= t + outage_s and r["state"] == "NOMINAL"), float("inf"))
+    w["gap_ms"] = gap_s * 1e3
     add_row(c, w, w["final_state"] == "NOMINAL",
-            f"NOMINAL again {w['recovery_s']:.2f} s after the outage began; failsafe.coast_max_s 0.8 (the plan covers 1 s)")
+            f"NOMINAL again {back - (t + outage_s):.2f} s after the link came back; failsafe.coast_max_s 0.8 "
+            f"(the plan covers 1 s)")
     c.check("outage after the ramp-in", fmt(t, 1), t >= 8.0, ">= 8 s (recorder time)")
     if outage_s < 0.8:
         c.check("relay states (ride-through)", w["states"], set(w["states"]) <= {"NOMINAL", "COAST"}, "only NOMINAL/COAST")
         c.check("max error [m]", fmt(w["max_error_m"]), w["max_error_m"] <= 0.3, "<= 0.3")
     else:
         c.check("relay states", w["states"], "FALLBACK" in w["states"] and "LAND" not in w["states"], "FALLBACK, no LAND")
-    c.check("command gap [ms]", fmt(w["gap_ms"], 0), w["gap_ms"] >= outage_s * 1e3 * 0.8,
-            f">= {outage_s * 800:.0f} (the outage happened)")
-    c.check("NOMINAL again", w["final_state"], w["final_state"] == "NOMINAL", "NOMINAL")
+    c.check("command gap [ms]", fmt(w["gap_ms"], 0), outage_s * 1e3 * 0.8 <= w["gap_ms"] <= outage_s * 1e3 + 300,
+            f"{outage_s * 800:.0f} .. {outage_s * 1000 + 300:.0f} (the outage, and no longer)")
+    c.check("NOMINAL again after the link is back [s]", fmt(back - (t + outage_s), 2), back - (t + outage_s) <= 1.0, "<= 1.0")
     c.check("launcher exit", f.rc, f.rc == 0, "0")
     return [c]
 
 
 def fly_lossy(suite):
     f = Flight(suite, "lossy", "resilience-link.yaml",
-               dict(LOSS_PCT="20", JITTER_MS="50", DISTRIBUTION="normal", RELAY_SET2="validation.max_age_s=0.4",
-                    RELAY_SET=COAST, TRAJECTORY="circle"), 38)
+               dict(LOSS_PCT="20", JITTER_MS="50", DISTRIBUTION="normal", TRAJECTORY="circle", RELAY_SET=COAST,
+                    # 50 ms of jitter in a FIFO link (preserve_order) makes the delay ~150 ms: commands may
+                    # be that old, and a plan the MPC starts at the median delay may arrive well before it.
+                    RELAY_SET2="validation.max_age_s=0.4", RELAY_SET3="validation.early_tolerance_s=0.15"), 38)
     f.start()
     return f
 
@@ -686,10 +706,10 @@ def check_lossy(f, run):
     add_row(c, w, w["final_state"] == "NOMINAL",
             f"RMS {fmt(rms)} m; RTT median {fmt(rtt.get('median', float('nan')), 1)} ms, p99 "
             f"{fmt(rtt.get('p99', float('nan')), 1)} ms; relay rejected {s.get('relay', {}).get('rejected')}; "
-            f"validation.max_age_s 0.4")
+            f"relay validation.max_age_s 0.4, early_tolerance_s 0.15")
     c.check("RMS error after ramp [m]", fmt(rms), rms <= 0.15, "<= 0.15")
     c.check("flight after the ramp [s]", fmt(s.get("duration_s", 0) - settle, 1), s.get("duration_s", 0) - settle >= 29, ">= 29")
-    c.check("no LAND", w["states"], "LAND" not in w["states"], "never LAND")
+    c.check("no LAND", states_text(w["states"]), "LAND" not in w["states"], "never LAND")
     c.check("launcher exit", f.rc, f.rc == 0, "0")
     return [c]
 
@@ -710,6 +730,7 @@ CHECKS = {"standby": check_standby, "upgrade": check_upgrade, "single": check_si
 class Suite:
     def __init__(self, bin_dir, verbose, nice):
         self.bin, self.verbose, self.nice = bin_dir, verbose, nice
+        self.flights = 0
 
     def renice(self):
         """In the child before exec: the flight's processes (and everything the launcher starts) run at

@@ -1,0 +1,134 @@
+# edgefly under docker compose, in the paper's layout (docs/deploy-docker.md):
+#   edge:  discovery (Fast DDS discovery server, the ROS master's role) and mpc  - always
+#   robot: state-publisher (the simulated vehicle), command-relay, reference-generator - profile
+#          "sim"; leave it off and run the robot side on the real vehicle instead
+#   recorder: profile "record", writes a run folder and exits after EDGEFLY_RECORD_S seconds
+# Usage (from the repository root):
+#   docker-compose --env-file containers/edgefly.env -f containers/compose.yaml --profile sim up -d
+#   docker-compose --env-file containers/edgefly.env -f containers/compose.yaml --profile sim --profile record up recorder
+# Host networking only (as the paper: DDS sees the real interfaces) and no Docker network is ever
+# created. No `version:` key: Compose Specification, read by docker-compose 1.29 and docker compose v2.
+
+x-edgefly: &edgefly
+  image: ${EDGEFLY_IMAGE:?run with --env-file containers/edgefly.env}
+  network_mode: host
+  # Shared /dev/shm so Fast DDS's shared-memory transport works between containers; with
+  # EDGEFLY_IPC=private use EDGEFLY_DDS_PROFILE=udp-only.xml, or data silently never arrives.
+  ipc: ${EDGEFLY_IPC:?run with --env-file containers/edgefly.env}
+  user: "10001:10001"
+  read_only: true
+  tmpfs: [/tmp]
+  cap_drop: [ALL]
+  security_opt: [no-new-privileges:true]
+  init: false
+  stop_grace_period: 5s
+  environment:
+    ROS_DISCOVERY_SERVER: ${ROS_DISCOVERY_SERVER:?run with --env-file containers/edgefly.env}
+    FASTRTPS_DEFAULT_PROFILES_FILE: /etc/edgefly/dds/${EDGEFLY_DDS_PROFILE:?run with --env-file containers/edgefly.env}
+  volumes:
+    - ${EDGEFLY_BRINGUP_DIR:?run with --env-file containers/edgefly.env}:/etc/edgefly:ro
+  logging:
+    driver: json-file
+    options:
+      max-size: "10m"
+      max-file: "3"
+
+services:
+  discovery:
+    <<: *edgefly
+    command: [fastdds, discovery, -i, "0", -l, "${EDGEFLY_DISCOVERY_LISTEN:?}", -p, "${EDGEFLY_DISCOVERY_PORT:?}"]
+    restart: unless-stopped
+    healthcheck:
+      # No HTTP endpoint: healthy = its UDP port is bound.
+      test: [CMD, edgefly-healthz, --udp, "${EDGEFLY_DISCOVERY_PORT:?}"]
+      interval: 1s
+      timeout: 2s
+      retries: 3
+      start_period: 10s
+
+  mpc:
+    <<: *edgefly
+    command: [edgefly-mpc, --config, /etc/edgefly/uav1/mpc.yaml, --namespace, "${EDGEFLY_NAMESPACE:?}",
+              --domain-id, "${EDGEFLY_DOMAIN_ID:?}", --metrics-port, "${EDGEFLY_MPC_PORT:?}", --set, metrics.bind=127.0.0.1]
+    restart: unless-stopped
+    depends_on:
+      discovery: {condition: service_healthy}
+    healthcheck:
+      # 1 s: the restart test measures kill -> healthy with this resolution.
+      test: [CMD, edgefly-healthz, "${EDGEFLY_MPC_PORT:?}"]
+      interval: 1s
+      timeout: 2s
+      retries: 3
+      start_period: 20s
+
+  state-publisher:
+    <<: *edgefly
+    profiles: [sim]
+    command: [edgefly-state-publisher, --config, /etc/edgefly/uav1/state_publisher.yaml, --namespace, "${EDGEFLY_NAMESPACE:?}",
+              --domain-id, "${EDGEFLY_DOMAIN_ID:?}", --metrics-port, "${EDGEFLY_STATE_PUBLISHER_PORT:?}", --set, metrics.bind=127.0.0.1]
+    restart: "no"
+    depends_on:
+      discovery: {condition: service_healthy}
+    healthcheck:
+      test: [CMD, edgefly-healthz, "${EDGEFLY_STATE_PUBLISHER_PORT:?}"]
+      interval: 2s
+      timeout: 2s
+      retries: 3
+      start_period: 20s
+
+  command-relay:
+    <<: *edgefly
+    profiles: [sim]
+    command: [edgefly-command-relay, --config, /etc/edgefly/uav1/command_relay.yaml, --namespace, "${EDGEFLY_NAMESPACE:?}",
+              --domain-id, "${EDGEFLY_DOMAIN_ID:?}", --metrics-port, "${EDGEFLY_RELAY_PORT:?}", --set, metrics.bind=127.0.0.1]
+    restart: "no"
+    depends_on:
+      discovery: {condition: service_healthy}
+    healthcheck:
+      test: [CMD, edgefly-healthz, "${EDGEFLY_RELAY_PORT:?}"]
+      interval: 2s
+      timeout: 2s
+      retries: 3
+      start_period: 20s
+
+  reference-generator:
+    <<: *edgefly
+    profiles: [sim]
+    command: [edgefly-reference-generator, --config, /etc/edgefly/uav1/reference_generator.yaml, --namespace, "${EDGEFLY_NAMESPACE:?}",
+              --domain-id, "${EDGEFLY_DOMAIN_ID:?}", --metrics-port, "${EDGEFLY_REFERENCE_PORT:?}", --set, metrics.bind=127.0.0.1,
+              --set, "type=${EDGEFLY_TRAJECTORY:?}"]
+    restart: "no"
+    depends_on:
+      # start_mode odometry ramps in from the vehicle's pose: the vehicle must be up first.
+      state-publisher: {condition: service_healthy}
+      command-relay: {condition: service_healthy}
+    healthcheck:
+      test: [CMD, edgefly-healthz, "${EDGEFLY_REFERENCE_PORT:?}"]
+      interval: 2s
+      timeout: 2s
+      retries: 3
+      start_period: 20s
+
+  recorder:
+    <<: *edgefly
+    profiles: [record]
+    # --set values are YAML: cpu.cgroups is quoted so that an empty value stays a string (not null).
+    command: [edgefly-recorder, --config, /etc/edgefly/uav1/recorder.yaml, --namespace, "${EDGEFLY_NAMESPACE:?}",
+              --domain-id, "${EDGEFLY_DOMAIN_ID:?}", --metrics-port, "${EDGEFLY_RECORDER_PORT:?}", --set, metrics.bind=127.0.0.1,
+              --duration, "${EDGEFLY_RECORD_S:?}", --set, "output_dir=/var/lib/edgefly/runs/${EDGEFLY_RUN_NAME:?}",
+              --set, "cpu.cgroups=\"${EDGEFLY_RECORDER_CPU_CGROUPS}\""]
+    # Ends by itself after EDGEFLY_RECORD_S: never restarted.
+    restart: "no"
+    depends_on:
+      discovery: {condition: service_healthy}
+    volumes:
+      - ${EDGEFLY_BRINGUP_DIR:?}:/etc/edgefly:ro
+      - ${EDGEFLY_RUNS_DIR:?}:/var/lib/edgefly/runs
+      # The other containers' CPU (cgroup v2 cpu.stat), read-only.
+      - /sys/fs/cgroup:/host/sys/fs/cgroup:ro
+    healthcheck:
+      test: [CMD, edgefly-healthz, "${EDGEFLY_RECORDER_PORT:?}"]
+      interval: 1s
+      timeout: 2s
+      retries: 3
+      start_period: 20s
