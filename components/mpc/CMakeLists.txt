@@ -21,7 +21,9 @@ set_target_properties(edgefly_mpc_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 install(TARGETS edgefly_mpc_core ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY core/include/edgefly DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
-add_subdirectory(bench)
+if(EDGEFLY_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
 # The node needs the DDS plumbing of edgefly::common (absent in core-only builds).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/node/CMakeLists.txt AND TARGET edgefly::common)
   add_subdirectory(node)

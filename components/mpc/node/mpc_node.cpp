@@ -1,3 +1,5 @@
+// The MPC node (see mpc_node.hpp): odometry and reference in, the plan out, with the input checks,
+// the rate limit, the delay-compensation feedback and the hot-standby QoS.
 #include "mpc_node.hpp"
 
 #include "edgefly/common/clock.hpp"
@@ -9,6 +11,8 @@
 #include <nav_msgs/msg/OdometryPubSubTypes.h>
 #include <trajectory_msgs/msg/MultiDOFJointTrajectoryPubSubTypes.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <condition_variable>
 #include <mutex>
@@ -28,6 +32,21 @@ void NodeConfig::bind(params::Table& t) {
   t.add("exclusive_ownership", &exclusive_ownership, "hot standby: EXCLUSIVE ownership on the command topic");
   t.add("ownership_strength", &ownership_strength, "ownership strength; the strongest live replica wins", 0, 1 << 30);
   t.add("liveliness_lease_s", &liveliness_lease_s, "MANUAL_BY_TOPIC lease of the command writer with exclusive ownership", 0.005, 10.0);
+  t.add("command_deadline_s", &command_deadline_s,
+        "offered DEADLINE of the command writer with exclusive ownership (must be <= the relay's command_deadline_s)",
+        0.005, 1.0);
+  t.add("max_odom_future_s", &max_odom_future_s,
+        "odometry stamped further ahead of the edge clock is rejected (0 = off; needs synchronised clocks)", 0.0, 10.0);
+  t.add("odom_max_position_m", &odom_max_position_m, "odometry with |x|, |y| or |z| above this is rejected (range)",
+        1.0, 1e9);
+  t.add("odom_max_speed_mps", &odom_max_speed_mps, "odometry with |v_W| above this is rejected (range)", 0.1, 1e6);
+  t.rule([this]() -> std::optional<std::string> {
+    // A deadline shorter than the solve period is missed by every command: ownership would flap.
+    if (exclusive_ownership && command_deadline_s < 1.0 / rate_hz)
+      return "command_deadline_s=" + std::to_string(command_deadline_s) + ": below the solve period 1/rate_hz=" +
+             std::to_string(1.0 / rate_hz) + " s (use about 2/rate_hz, and the same or more on the relay)";
+    return std::nullopt;
+  });
   t.add("health_timeout_s", &health_timeout_s, "/healthz fails if odometry arrives but no solve happened for this long", 0.05, 60.0);
 }
 
@@ -55,17 +74,29 @@ struct MpcNode::Impl {
   TimeNs last_odom_stamp_ns = 0;
   ReferencePreview ref;
   bool have_ref = false;
-  double rtt_feedback_s = NAN;  // EWMA of the relay's measured RTT for this controller
+  // The relay's measured RTT for this controller: median of the last kRttWindow samples. A mean
+  // (EWMA) follows single spikes of a loaded host or a jittery link, and a plan started that far
+  // ahead arrives "early" and is refused by the relay (coverage); the median ignores the spikes.
+  static constexpr std::size_t kRttWindow = 15;
+  std::array<double, kRttWindow> rtt_window_s{};
+  std::size_t rtt_count = 0;
+  double rtt_feedback_s = NAN;
   TimeNs last_input_mono_ns = 0;
   TimeNs last_solve_mono_ns = 0;
+  TimeNs last_solved_stamp_ns = 0;  // odometry stamp of the last solve (rate limit)
 
   // Counters (also in diagnostics).
-  std::uint64_t rej_nonfinite = 0, rej_stale = 0, rej_order = 0, ref_rejected = 0, failures = 0, solves = 0;
-  std::uint64_t seq = 0;
+  std::uint64_t rej_nonfinite = 0, rej_stale = 0, rej_order = 0, rej_range = 0, ref_rejected = 0, failures = 0,
+                solves = 0;
+  // The relay orders commands per controller_id by seq. Starting from the wall clock in microseconds
+  // (and +1 per command, at most rate_hz per second) keeps a restarted replica's first command newer
+  // than everything its previous life sent, so a restart is accepted without touching the relay.
+  std::uint64_t seq = static_cast<std::uint64_t>(now_wall_ns() / 1000);
   metrics::Counter& m_solves;
   metrics::Counter& m_odom_rejected_nonfinite;
   metrics::Counter& m_odom_rejected_stale;
   metrics::Counter& m_odom_rejected_order;
+  metrics::Counter& m_odom_rejected_range;
   metrics::Counter& m_ref_rejected;
   metrics::Counter& m_safe_plans;
   metrics::Histogram& m_solve_us;
@@ -88,6 +119,7 @@ struct MpcNode::Impl {
         m_odom_rejected_nonfinite(c.metrics().counter("edgefly_mpc_odom_rejected_total", "odometry rejected", "reason=\"nonfinite\"")),
         m_odom_rejected_stale(c.metrics().counter("edgefly_mpc_odom_rejected_total", "odometry rejected", "reason=\"stale\"")),
         m_odom_rejected_order(c.metrics().counter("edgefly_mpc_odom_rejected_total", "odometry rejected", "reason=\"order\"")),
+        m_odom_rejected_range(c.metrics().counter("edgefly_mpc_odom_rejected_total", "odometry rejected", "reason=\"range\"")),
         m_ref_rejected(c.metrics().counter("edgefly_mpc_reference_rejected_total", "reference messages rejected")),
         m_safe_plans(c.metrics().counter("edgefly_mpc_safe_plans_total", "solves that published the hover safe plan")),
         m_solve_us(c.metrics().histogram("edgefly_mpc_solve_time_us", "solver wall time",
@@ -106,8 +138,15 @@ struct MpcNode::Impl {
       cq.exclusive_ownership = true;
       cq.ownership_strength = config.ownership_strength;
       cq.liveliness_lease_s = config.liveliness_lease_s;
+      // DEADLINE is request/offered: a relay requesting one matches only writers offering one as short.
+      cq.deadline_s = config.command_deadline_s;
     }
     cmd_writer = std::make_unique<CommandWriter>(p, ctx.topic("mpc/command"), cq);
+    c.metrics()
+        .gauge("edgefly_mpc_replica_info", "this replica: controller id, ownership (value = ownership strength)",
+               "controller=\"" + config.controller_id + "\",ownership=\"" +
+                   (config.exclusive_ownership ? "exclusive" : "shared") + "\"")
+        .set(config.exclusive_ownership ? config.ownership_strength : 0);
     diag_writer = std::make_unique<DiagWriter>(p, ctx.topic("mpc/diagnostics"), dds::Qos::stream(10));
     odom_reader = std::make_unique<OdomReader>(p, ctx.topic("odometry"), dds::Qos::state(),
                                                [this](const nav_msgs::msg::Odometry& m, const dds::SampleMeta&) { on_odometry(m); });
@@ -120,7 +159,11 @@ struct MpcNode::Impl {
           if (m.controller_id() != config.controller_id || !std::isfinite(m.rtt_ms()) || m.rtt_ms() < 0) return;
           std::lock_guard<std::mutex> lock(mutex);
           const double rtt_s = m.rtt_ms() * 1e-3;
-          rtt_feedback_s = std::isnan(rtt_feedback_s) ? rtt_s : 0.9 * rtt_feedback_s + 0.1 * rtt_s;
+          rtt_window_s[rtt_count++ % kRttWindow] = rtt_s;
+          std::array<double, kRttWindow> sorted = rtt_window_s;
+          const std::size_t n = std::min(rtt_count, kRttWindow);
+          std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.begin() + n);
+          rtt_feedback_s = sorted[n / 2];
         });
   }
 
@@ -133,6 +176,24 @@ struct MpcNode::Impl {
       ++rej_nonfinite;
       m_odom_rejected_nonfinite.inc();
       warn_log.warn(ctx.log(), "odometry rejected: non-finite field or non-unit quaternion");
+      return;
+    }
+    // Finite but implausible (a rogue or broken publisher): solving from it would make a plan that is
+    // within the input limits, so the relay could not tell it from a good one.
+    if ((s.p_W.array().abs() > config.odom_max_position_m).any() || s.v_W.norm() > config.odom_max_speed_mps) {
+      ++rej_range;
+      m_odom_rejected_range.inc();
+      warn_log.warn(ctx.log(), "odometry rejected: p_W ({:.1f}, {:.1f}, {:.1f}) m / |v_W| {:.1f} m/s outside "
+                    "odom_max_position_m {} / odom_max_speed_mps {}", s.p_W.x(), s.p_W.y(), s.p_W.z(), s.v_W.norm(),
+                    config.odom_max_position_m, config.odom_max_speed_mps);
+      return;
+    }
+    // A stamp from the future would make every later genuine sample look out of order.
+    if (config.max_odom_future_s > 0 && ns_to_s(s.stamp_ns - receive) > config.max_odom_future_s) {
+      ++rej_range;
+      m_odom_rejected_range.inc();
+      warn_log.warn(ctx.log(), "odometry rejected: stamped {:.3f} s ahead of the edge clock (max_odom_future_s {:.3f})",
+                    ns_to_s(s.stamp_ns - receive), config.max_odom_future_s);
       return;
     }
     if (s.stamp_ns <= last_odom_stamp_ns) {
@@ -232,7 +293,9 @@ struct MpcNode::Impl {
                    config.controller_id, config.mpc.solver, config.mpc.horizon_steps, config.mpc.dt_s,
                    config.mpc.delay_compensation ? config.delay_source : "off", ctx.topic("odometry"),
                    ctx.topic("reference"));
-    const TimeNs min_period = static_cast<TimeNs>(0.9e9 / config.rate_hz);
+    // 3/4 of a period: odometry at 2x rate_hz is halved, while a 100 Hz stream whose stamps jitter by
+    // up to 2.5 ms is solved sample for sample.
+    const TimeNs min_period = static_cast<TimeNs>(0.75e9 / config.rate_hz);
     bool announced = false;
     while (!ctx.shutdown_requested()) {
       OdometrySample x;
@@ -242,10 +305,14 @@ struct MpcNode::Impl {
       {
         std::unique_lock<std::mutex> lock(mutex);
         if (!cv.wait_for(lock, std::chrono::milliseconds(100), [&] { return odom_new && have_ref; })) continue;
-        if (now_mono_ns() - last_solve_mono_ns < min_period) {
-          odom_new = false;  // faster than rate_hz: skip this sample
+        // Rate limit on the odometry stamps (the robot's sample clock), not on when samples arrive or
+        // when the last solve ended: transport jitter then never halves the rate of a 100 Hz stream
+        // (which, with hot standby, would also miss the command DEADLINE and flap the ownership).
+        if (last_solved_stamp_ns != 0 && odom.stamp_ns - last_solved_stamp_ns < min_period) {
+          odom_new = false;  // odometry faster than rate_hz: skip this sample
           continue;
         }
+        last_solved_stamp_ns = odom.stamp_ns;
         odom_new = false;
         x = odom;
         receive = odom_receive_ns;

@@ -1,5 +1,9 @@
 // The MPC node: DDS I/O around mpc::Controller. Odometry arrival triggers a solve (at most at
 // rate_hz); the command carries the whole plan and the stamps of the paper's timing chain.
+// Hot standby (docs/resilience.md): several replicas with distinct controller_id and
+// ownership_strength publish on one command topic with EXCLUSIVE ownership; the relay plays the
+// strongest live one. A replica is live while it writes: MANUAL_BY_TOPIC liveliness plus an offered
+// DEADLINE (Fast DDS 2.9 never reports a killed AUTOMATIC writer when two share a topic).
 #pragma once
 
 #include "edgefly/common/app.hpp"
@@ -21,6 +25,13 @@ struct NodeConfig {
   bool exclusive_ownership = false;  // hot standby: EXCLUSIVE ownership on the command topic
   int ownership_strength = 10;       // higher wins while alive
   double liveliness_lease_s = 0.05;  // MANUAL_BY_TOPIC lease of the command writer (hot standby)
+  double command_deadline_s = 0.02;  // offered DEADLINE of the command writer (hot standby); must be
+                                     // <= the relay's command_deadline_s or the two do not match
+  double max_odom_future_s = 0.5;    // odometry stamped this far ahead of the edge clock is rejected
+                                     // (0 = off; like max_odom_age_s it needs clocks synchronised
+                                     // to well within this)
+  double odom_max_position_m = 1e4;  // |x|,|y|,|z| beyond this: implausible odometry, rejected
+  double odom_max_speed_mps = 100.0; // |v_W| beyond this: implausible odometry, rejected
   double health_timeout_s = 1.0;     // unhealthy if inputs arrive but no solve for this long
   void bind(params::Table& t);
 };
