@@ -234,6 +234,9 @@ simulation:
     # -- Contents of /etc/edgefly/command_relay.yaml.
     config:
       # -- Log level.
+      # -- Accept plans starting up to 20 ms in the future (the MPC predicts over the measured RTT).
+      validation:
+        early_tolerance_s: 0.02
       log_level: info
     # -- Extra `--set key=value` overrides.
     set: {}

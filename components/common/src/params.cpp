@@ -161,6 +161,10 @@ struct Table::Impl {
       return;
     }
     for (const auto& kv : node) {
+      if (!kv.first.IsScalar()) {
+        errors.push_back((path.empty() ? std::string("<document>") : path) + ": a key must be a plain name");
+        continue;
+      }
       const std::string k = kv.first.as<std::string>();
       walk(kv.second, path.empty() ? k : path + "." + k, errors);
     }

@@ -221,6 +221,9 @@ struct RecorderNode::Impl {
           std::lock_guard<std::mutex> lock(mutex);
           states_visited.insert(state);
           if (state_sequence.empty() || state_sequence.back() != state) state_sequence.push_back(state);
+          // Under hot standby the command topic is EXCLUSIVE and this SHARED reader sees no commands:
+          // the relay's status still names who is being played.
+          if (!m.active_controller().empty()) controllers.insert(m.active_controller());
           last_status = m;
           have_status = true;
         });
