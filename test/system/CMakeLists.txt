@@ -19,3 +19,8 @@ foreach(t IN ITEMS compose_loop compose_restart)
   set_tests_properties(system.docker.${t} PROPERTIES LABELS system TIMEOUT 4200 RUN_SERIAL TRUE)
 endforeach()
 add_subdirectory(resilience)
+
+# The chart's rendered pod specs started as containers under Docker (after the docker tests built
+# the image; smoke.sh builds it itself if it is missing).
+add_test(NAME system.helm.smoke COMMAND bash ${PROJECT_SOURCE_DIR}/test/system/helm/smoke.sh)
+set_tests_properties(system.helm.smoke PROPERTIES LABELS system TIMEOUT 3900 RUN_SERIAL TRUE)
