@@ -24,7 +24,7 @@ if(TARGET edgefly::common AND TARGET edgefly::mpc_core AND TARGET edgefly::relay
 
   add_executable(edgefly-fleet-sim src/fleet_sim_main.cpp src/fleet_sim.cpp)
   target_link_libraries(edgefly-fleet-sim PRIVATE edgefly::fleet_core edgefly::common edgefly::vehicle_core
-    edgefly::relay_core edgefly::reference_core edgefly::recorder_core nlohmann_json::nlohmann_json edgefly_warnings)
+    edgefly::relay_core edgefly::relay_convert edgefly::reference_core edgefly::recorder_core nlohmann_json::nlohmann_json edgefly_warnings)
 
   set_target_properties(edgefly-mpc-fleet edgefly-fleet-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
   install(TARGETS edgefly-mpc-fleet edgefly-fleet-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

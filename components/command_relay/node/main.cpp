@@ -5,6 +5,7 @@
 // Hot standby (docs/resilience.md): with exclusive_ownership the command reader requests a DEADLINE,
 // so DDS hands ownership to the next-strongest replica when the playing one falls silent; the switch
 // shows in RelayStatus.controller_switches and in /metrics (edgefly_relay_active_controller).
+#include "edgefly/command_relay/convert.hpp"
 #include "edgefly/command_relay/relay.hpp"
 #include "edgefly/common/app.hpp"
 #include "edgefly/common/clock.hpp"
@@ -51,29 +52,6 @@ struct Config {
   }
 };
 
-MpcCommand from_idl(const edgefly::msg::MpcCommand& m) {
-  MpcCommand c;
-  c.controller_id = m.controller_id();
-  c.seq = m.seq();
-  c.edge_host_id = m.edge_host_id();
-  c.odom_stamp_ns = convert::from_msg_time(m.odom_stamp());
-  c.odom_receive_ns = convert::from_msg_time(m.odom_receive_stamp());
-  c.solve_start_ns = convert::from_msg_time(m.solve_start_stamp());
-  c.solve_end_ns = convert::from_msg_time(m.solve_end_stamp());
-  c.send_ns = convert::from_msg_time(m.send_stamp());
-  c.plan_start_ns = convert::from_msg_time(m.plan_start_stamp());
-  c.dt_s = m.dt_s();
-  c.delay_compensation_s = m.delay_compensation_s();
-  c.plan.resize(m.plan().size());
-  for (std::size_t k = 0; k < m.plan().size(); ++k) {
-    const auto& in = m.plan()[k];
-    c.plan[k] = {in.thrust_mps2(), in.roll_rad(), in.pitch_rad(), in.yaw_rate_rad_s()};
-  }
-  c.status = m.status();
-  c.iterations = m.iterations();
-  c.cost = m.cost();
-  return c;
-}
 
 void run(app::Context& ctx, const Config& config) {
   Relay relay(config.relay, host_id());
@@ -142,7 +120,7 @@ void run(app::Context& ctx, const Config& config) {
   dds::Reader<edgefly::msg::MpcCommand, edgefly::msg::MpcCommandPubSubType> cmd_reader(
       p, ctx.topic("mpc/command"), cq, [&](const edgefly::msg::MpcCommand& m, const dds::SampleMeta&) {
         const TimeNs now = now_wall_ns();
-        const MpcCommand cmd = from_idl(m);
+        const MpcCommand cmd = from_msg(m);
         std::lock_guard<std::mutex> lock(mutex);
         const CommandResult r = relay.on_command(cmd, now);
         if (r.verdict.accepted()) {
