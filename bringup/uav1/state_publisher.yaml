@@ -3,6 +3,7 @@
 namespace: uav1
 urdf: ../urdf/firefly.urdf          # relative to this file
 odometry_rate_hz: 100               # the paper's 100 Hz loop
+max_catch_up_s: 1.0                 # a stalled host does not freeze the physics (0: it does)
 metrics:
   port: 9101
 sim:

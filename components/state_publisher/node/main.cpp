@@ -17,12 +17,17 @@ namespace {
 struct Config {
   std::string urdf = "../urdf/firefly.urdf";  // relative to the config file
   double odometry_rate_hz = 100.0;
+  double max_catch_up_s = 1.0;
   std::string frame_id = "world";
   UrdfOptions urdf_options;
   SimParams sim;
   void bind(params::Table& t) {
     t.add("urdf", &urdf, "vehicle description (URDF with the <edgefly_multirotor> element); relative to the config file");
     t.add("odometry_rate_hz", &odometry_rate_hz, "odometry publish rate (also the real-time pacing of the simulation)", 1.0, 1000.0);
+    t.add("max_catch_up_s", &max_catch_up_s,
+          "after a stall of this process (starved of CPU, or blocked in a DDS write) the missed time is simulated, "
+          "up to this much: the vehicle keeps flying when its host stalls, as a real one does (0: no catch-up, a stall freezes the vehicle)",
+          0.0, 10.0);
     t.add("frame_id", &frame_id, "odometry header.frame_id");
     vehicle::bind(t, urdf_options);
     vehicle::bind(t, sim);
@@ -50,6 +55,9 @@ void run(app::Context& ctx, const Config& config) {
   auto& m_rejected = m.counter("edgefly_vehicle_commands_rejected_total", "commands dropped (NaN/Inf or out of range)");
   auto& m_overruns = m.gauge("edgefly_vehicle_overruns", "real-time pacing overruns");
   auto& m_z = m.gauge("edgefly_vehicle_altitude_m", "altitude");
+  auto& m_catch_up = m.counter("edgefly_vehicle_catch_up_steps_total",
+                               "extra integration steps run after a stall to keep simulated time = real time");
+  auto& m_lost_s = m.gauge("edgefly_vehicle_lost_time_s", "stall time beyond max_catch_up_s that was not simulated");
   app::RateLimitedLog warn_log{1.0};
   TimeNs last_cmd_mono = 0;
 
@@ -84,12 +92,27 @@ void run(app::Context& ctx, const Config& config) {
   nav_msgs::msg::Odometry msg;
   const std::string child = ctx.ns() + "/base_link";
   bool got_command = false;
+  // Simulated time follows the monotonic clock: every tick integrates whatever real time has passed
+  // since the last one, in steps of dt (a late tick runs several steps, bounded by max_catch_up_s).
+  const TimeNs dt_ns = loop.period_ns();
+  const TimeNs max_lag_ns = static_cast<TimeNs>(config.max_catch_up_s * 1e9) + dt_ns;
+  TimeNs simulated_to = now_mono_ns();
+  double lost_s = 0.0;
   while (!ctx.shutdown_requested()) {
     loop.wait();
+    const TimeNs now = now_mono_ns();
+    if (now - simulated_to > max_lag_ns) {
+      lost_s += ns_to_s(now - simulated_to - max_lag_ns);
+      simulated_to = now - max_lag_ns;
+    }
     OdometrySample s;
     {
       std::lock_guard<std::mutex> lock(mutex);
-      vehicle.advance(dt);
+      for (int steps = 0; steps == 0 || simulated_to + dt_ns <= now; ++steps) {
+        vehicle.advance(dt);
+        simulated_to += dt_ns;
+        if (steps > 0) m_catch_up.inc();
+      }
       s = vehicle.odometry(now_wall_ns());
       m_z.set(s.p_W.z());
       if (!got_command && last_cmd_mono != 0) {
@@ -100,9 +123,10 @@ void run(app::Context& ctx, const Config& config) {
     convert::to_msg(s, config.frame_id, child, msg);
     odom_writer.write(msg);
     m_overruns.set(static_cast<double>(loop.overruns()));
+    m_lost_s.set(lost_s);
   }
-  ctx.log().info("stopped: {} commands applied, {} rejected, {} pacing overruns", m_cmds.value(), m_rejected.value(),
-                 loop.overruns());
+  ctx.log().info("stopped: {} commands applied, {} rejected, {} pacing overruns ({} catch-up steps, {:.3f} s not simulated)",
+                 m_cmds.value(), m_rejected.value(), loop.overruns(), m_catch_up.value(), lost_s);
 }
 
 }  // namespace

@@ -188,5 +188,20 @@ TEST(UrdfLoader, UnreadableInputIsRefused) {
   EXPECT_NE(load_error("<robot name=\"x\"><link name=\"base_link\"/><joint").find("urdfdom refused"), std::string::npos);
 }
 
+// A truncated multi-byte UTF-8 sequence made TinyXML 2.6 (inside urdfdom) read past the buffer
+// (test/fuzz/regressions/urdf_loader); such text is refused before parsing, naming byte and line.
+TEST(UrdfLoader, TextThatIsNotUtf8IsRefusedBeforeParsing) {
+  const std::string ok = read("firefly.urdf");
+  EXPECT_EQ(load_error(ok + "<!-- caf\xC3\xA9 \xE2\x82\xAC \xF0\x9F\x9A\x81 -->"), "");
+  const std::string truncated = ok + "\n<\xE0\xE0";
+  const std::string e = load_error(truncated);
+  EXPECT_NE(e.find("byte " + std::to_string(ok.size() + 2)), std::string::npos) << e;
+  EXPECT_NE(e.find("0xE0"), std::string::npos) << e;
+  EXPECT_NE(e.find("UTF-8"), std::string::npos) << e;
+  EXPECT_NE(load_error(ok + "\xC0\x80").find("UTF-8"), std::string::npos);        // overlong NUL
+  EXPECT_NE(load_error(ok + "\xED\xA0\x80").find("UTF-8"), std::string::npos);    // surrogate
+  EXPECT_NE(load_error(std::string("<robot\0>", 8)).find("NUL"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace edgefly::vehicle

@@ -65,8 +65,15 @@ Verdict CommandValidator::check(const MpcCommand& c, TimeNs now_ns) const {
     return reject(RejectReason::kOrder, who + ": odom_stamp not newer than the last accepted command's");
   // 5. coverage of the current robot time
   const TimeNs dt_ns = static_cast<TimeNs>(std::llround(c.dt_s * 1e9));
-  if (!covers(c.plan_start_ns, dt_ns, c.plan.size(), now_ns))
-    return reject(RejectReason::kCoverage, who + ": plan [start, start + n dt) does not cover now");
+  if (!covers(c.plan_start_ns, dt_ns, c.plan.size(), now_ns)) {
+    const bool early = now_ns < c.plan_start_ns - limits_.early_tolerance_ns;
+    Verdict v = reject(RejectReason::kCoverage,
+                       who + (early ? ": plan starts " + num(ns_to_s(c.plan_start_ns - now_ns)) +
+                                          " s after now (more than validation.early_tolerance_s ahead)"
+                                    : ": plan [start, start + n dt) ends before now"));
+    v.early = early;
+    return v;
+  }
   return Verdict{};
 }
 

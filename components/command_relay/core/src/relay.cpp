@@ -71,6 +71,10 @@ CommandResult Relay::on_command(const MpcCommand& cmd, TimeNs now_ns) {
   r.verdict = validator_.check(cmd, now_ns);
   if (!r.verdict.accepted()) {
     ++counters_.rejected[static_cast<std::size_t>(*r.verdict.reason)];
+    // A plan that starts too far ahead is not played, but its round trip is still reported: the MPC
+    // sizes its delay compensation from this feedback, and feedback from accepted commands only would
+    // lock it out for good once a burst of late arrivals has inflated its estimate.
+    if (r.verdict.early) r.timing = timing_.on_command(cmd, now_ns);
     return r;
   }
   validator_.accept(cmd);

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdint>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -271,7 +272,52 @@ std::vector<std::string> validate(const VehicleParams& p) {
   return errors;
 }
 
+namespace {
+
+// urdfdom parses with TinyXML 2.6, which walks past the end of the buffer on a truncated multi-byte
+// UTF-8 sequence (found by test/fuzz). Text that is not strict UTF-8, or holds a NUL, is refused
+// here, naming the byte and line, before it reaches that parser.
+void check_text(const std::string& xml, const std::string& source) {
+  std::size_t line = 1;
+  for (std::size_t i = 0; i < xml.size();) {
+    const auto c = static_cast<unsigned char>(xml[i]);
+    std::size_t len = 0;
+    std::uint32_t cp = 0;
+    if (c == 0) {
+      throw UrdfError(source + ": byte " + std::to_string(i) + " (line " + std::to_string(line) +
+                      ") is a NUL character (a URDF is UTF-8 text; check the file is not binary or truncated)");
+    }
+    if (c < 0x80) {
+      line += c == '\n' ? 1 : 0;
+      ++i;
+      continue;
+    }
+    if ((c & 0xE0) == 0xC0) { len = 2; cp = c & 0x1F; }
+    else if ((c & 0xF0) == 0xE0) { len = 3; cp = c & 0x0F; }
+    else if ((c & 0xF8) == 0xF0) { len = 4; cp = c & 0x07; }
+    bool ok = len != 0 && i + len <= xml.size();
+    for (std::size_t k = 1; ok && k < len; ++k) {
+      const auto cc = static_cast<unsigned char>(xml[i + k]);
+      ok = (cc & 0xC0) == 0x80;
+      cp = (cp << 6) | (cc & 0x3F);
+    }
+    // Overlong forms, surrogates and code points past U+10FFFF are not UTF-8 either.
+    static constexpr std::uint32_t kMin[5] = {0, 0, 0x80, 0x800, 0x10000};
+    ok = ok && cp >= kMin[len] && cp <= 0x10FFFF && !(cp >= 0xD800 && cp <= 0xDFFF);
+    if (!ok) {
+      std::ostringstream hex;
+      hex << std::hex << std::uppercase << static_cast<unsigned>(c);
+      throw UrdfError(source + ": byte " + std::to_string(i) + " (line " + std::to_string(line) + ", 0x" + hex.str() +
+                      ") starts no valid UTF-8 character (save the file as UTF-8)");
+    }
+    i += len;
+  }
+}
+
+}  // namespace
+
 VehicleParams load_urdf_string(const std::string& xml, const UrdfOptions& options, const std::string& source) {
+  check_text(xml, source);
   const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
   if (!model) {
     throw UrdfError(source + ": urdfdom refused the file (see its log line above; check the XML, the <robot name>, "

@@ -27,6 +27,9 @@ struct ValidationLimits {
 struct Verdict {
   std::optional<RejectReason> reason;  // nullopt: accepted
   std::string detail;                  // for a rate-limited log line; empty when accepted
+  // Coverage failed only because the plan starts later than now + early tolerance: every other check
+  // passed. The controller over-estimated the delay; its timing is still measured (see Relay).
+  bool early = false;
   bool accepted() const { return !reason.has_value(); }
 };
 

@@ -33,7 +33,7 @@ struct RelayCounters {
 struct CommandResult {
   Verdict verdict;
   bool fresh = false;                      // accepted and counts as fresh (status OK or MAX_ITERATIONS)
-  std::optional<LoopTimingSample> timing;  // for every accepted command
+  std::optional<LoopTimingSample> timing;  // every accepted command, and early plans (Verdict::early)
 };
 
 class Relay {
