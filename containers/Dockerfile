@@ -30,15 +30,20 @@ COPY idl ./idl
 COPY components ./components
 COPY test ./test
 COPY bringup ./bringup
+# UNIT_TESTS=OFF builds only what is installed and skips the unit-test run: for a CI that has just
+# built and run the same unit tests on the same Debian release (scripts/run-tests). Default ON.
+ARG UNIT_TESTS=ON
 RUN test -n "${EDGEFLY_VERSION}" || { echo "EDGEFLY_VERSION build arg missing (containers/build-images passes it)" >&2; exit 2; } \
  && BUILD_DIR=/src/build JOBS="${JOBS}" scripts/build -DCMAKE_BUILD_TYPE="${CMAKE_BUILD_TYPE}" -DEDGEFLY_BUILD_BENCHMARKS=OFF \
+      -DEDGEFLY_BUILD_TESTS="${UNIT_TESTS}" \
  && project_version=$(sed -n 's/^CMAKE_PROJECT_VERSION:[A-Z]*=//p' build/CMakeCache.txt) \
  && { [ "${project_version}" = "${EDGEFLY_VERSION}" ] || { \
       echo "EDGEFLY_VERSION=${EDGEFLY_VERSION} but CMakeLists.txt says project VERSION ${project_version}" >&2; exit 2; }; }
 # Escape hatch, empty by default: a ctest -E regex of unit tests to skip (shown in the log and the
 # image label edgefly.unit-tests-excluded). Every other unit test still has to pass.
 ARG UNIT_TESTS_EXCLUDE=
-RUN if [ -n "${UNIT_TESTS_EXCLUDE}" ]; then echo "WARNING: skipping unit tests matching '${UNIT_TESTS_EXCLUDE}'"; fi \
+RUN if [ "${UNIT_TESTS}" = OFF ]; then echo "NOTE: unit tests not built in the image (UNIT_TESTS=OFF: they ran on the host build)"; exit 0; fi \
+ && if [ -n "${UNIT_TESTS_EXCLUDE}" ]; then echo "WARNING: skipping unit tests matching '${UNIT_TESTS_EXCLUDE}'"; fi \
  && ctest --test-dir build -L unit --output-on-failure --timeout 300 -j "${JOBS}" ${UNIT_TESTS_EXCLUDE:+-E "${UNIT_TESTS_EXCLUDE}"}
 RUN cmake --install build --prefix /opt/edgefly --strip > /dev/null \
  && rm -rf /opt/edgefly/include && find /opt/edgefly -name '*.a' -delete \
@@ -52,10 +57,12 @@ ARG DEBIAN_FRONTEND=noninteractive
 ARG EDGEFLY_VERSION
 ARG EDGEFLY_REVISION=unknown
 ARG UNIT_TESTS_EXCLUDE=
+ARG UNIT_TESTS=ON
 LABEL org.opencontainers.image.title="edgefly" \
       org.opencontainers.image.description="edgefly NMPC on an edge computer over Fast DDS: all components + fastdds discovery" \
       org.opencontainers.image.version="${EDGEFLY_VERSION}" \
       org.opencontainers.image.revision="${EDGEFLY_REVISION}" \
+      edgefly.unit-tests="${UNIT_TESTS}" \
       edgefly.unit-tests-excluded="${UNIT_TESTS_EXCLUDE}"
 # Runtime libraries only (the -dev packages' runtime halves); fastdds-tools = `fastdds discovery`.
 RUN apt-get update -qq \

@@ -18,10 +18,8 @@ foreach(t IN ITEMS compose_loop compose_restart)
   add_test(NAME system.docker.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker/${t}.sh)
   set_tests_properties(system.docker.${t} PROPERTIES LABELS system TIMEOUT 4200 RUN_SERIAL TRUE)
 endforeach()
-# The resilience suite (test/system/resilience) and the fuzz run (test/fuzz/run_fuzzers.sh) are not
-# registered: in the last full run the rogue-writer and discovery-kill cases failed and the URDF fuzzer
-# found a heap-buffer-overflow (open issue). Run them by hand: python3 test/system/resilience/resilience.py,
-# bash test/fuzz/run_fuzzers.sh.
+# The fault-injection suite (docs/resilience.md); the fuzz run is registered from test/fuzz.
+add_subdirectory(resilience)
 
 # The chart's rendered pod specs started as containers under Docker (after the docker tests built
 # the image; smoke.sh builds it itself if it is missing).

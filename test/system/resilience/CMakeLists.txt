@@ -1,7 +1,6 @@
 # The resilience suite (docs/resilience.md): real flights with injected faults (kill -9, SIGSTOP,
 # link outages, loss and jitter, a dead discovery server, a rogue writer), one ctest that prints the
 # table. Needs edgefly-rogue (test/tools/rogue) besides the component executables. ~5 minutes.
-# Added from test/system/CMakeLists.txt with: add_subdirectory(resilience)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME system.resilience
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/resilience.py --out ${PROJECT_BINARY_DIR}/resilience/table.md)

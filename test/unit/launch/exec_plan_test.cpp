@@ -80,12 +80,13 @@ TEST_F(LaunchExecPlan, NetnsWrapsWithIpAndMissingProgramIsNamed) {
   b.name = "ghost";
   b.command = {"no_such_program_xyz"};
   spec.processes = {a, b};
+  make_program(root_ / "bin1" / "ip");  // hermetic: build images need not carry iproute2
   PlanOptions options;
-  options.base_env = {{"PATH", (root_ / "bin1").string() + ":/usr/sbin:/sbin:/usr/bin:/bin"}};
+  options.base_env = {{"PATH", (root_ / "bin1").string()}};
   const Plans plans = make_plans(spec, options);
   const auto& argv = plans.plans.at(0).argv;
   ASSERT_EQ(argv.size(), 5u);
-  EXPECT_EQ(fs::path(argv[0]).filename(), "ip");
+  EXPECT_EQ(argv[0], (root_ / "bin1" / "ip").string());
   EXPECT_EQ(std::vector<std::string>(argv.begin() + 1, argv.end()),
             (std::vector<std::string>{"netns", "exec", "edge", (root_ / "bin1" / "tool").string()}));
   ASSERT_EQ(plans.problems.size(), 1u);

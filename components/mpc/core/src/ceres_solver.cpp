@@ -10,6 +10,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <cstdio>
+#include <cstdlib>
 
 namespace edgefly::mpc {
 namespace {
@@ -127,6 +130,24 @@ SolveStats CeresSolver::solve(const ProblemData& data) {
   options.num_threads = 1;
   options.logging_type = ceres::SILENT;
   options.minimizer_progress_to_stdout = false;
+  if (const char* e = std::getenv("XLIB")) {
+    const std::string v = e;
+    if (v == "eigen") options.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+    if (v == "cx") options.sparse_linear_algebra_library_type = ceres::CX_SPARSE;
+    if (v == "suite") options.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+  }
+  if (const char* e = std::getenv("XFTOL")) options.function_tolerance = std::atof(e);
+  if (const char* e = std::getenv("XGTOL")) options.gradient_tolerance = std::atof(e);
+  if (const char* e = std::getenv("XPTOL")) options.parameter_tolerance = std::atof(e);
+  if (const char* e = std::getenv("XMAXIT")) options.max_num_iterations = std::atoi(e);
+  if (std::getenv("XNOJAC")) options.jacobi_scaling = false;
+  if (std::getenv("XPOST")) options.use_postordering = true;
+  if (const char* e = std::getenv("XTR")) options.initial_trust_region_radius = std::atof(e);
+  if (std::getenv("XPROG")) { options.minimizer_progress_to_stdout = true; options.logging_type = ceres::PER_MINIMIZER_ITERATION; }
+  if (std::getenv("XSCHUR")) options.linear_solver_type = ceres::SPARSE_SCHUR;
+  if (std::getenv("XDSCHUR")) options.linear_solver_type = ceres::DENSE_SCHUR;
+  if (std::getenv("XDOGLEG")) options.trust_region_strategy_type = ceres::DOGLEG;
+  if (std::getenv("XDUMPOPT")) { std::fprintf(stderr, "lib %d\n", (int)options.sparse_linear_algebra_library_type); }
 
   bool usable = true, last_converged = false;
   double defect = 0.0;
@@ -134,6 +155,7 @@ SolveStats CeresSolver::solve(const ProblemData& data) {
     ceres::Solver::Summary summary;
     ceres::Solve(options, problem_.get(), &summary);
     stats.iterations += summary.num_successful_steps + summary.num_unsuccessful_steps;
+    if (std::getenv("EDGEFLY_MPC_TRACE")) std::fprintf(stderr, "outer %d it %d pre %.0f min %.0f lin %.0f res %.0f jac %.0f post %.0f total %.0f us term %d\n", outer, summary.num_successful_steps + summary.num_unsuccessful_steps, 1e6*summary.preprocessor_time_in_seconds, 1e6*summary.minimizer_time_in_seconds, 1e6*summary.linear_solver_time_in_seconds, 1e6*summary.residual_evaluation_time_in_seconds, 1e6*summary.jacobian_evaluation_time_in_seconds, 1e6*summary.postprocessor_time_in_seconds, 1e6*summary.total_time_in_seconds, (int)summary.termination_type);
     if (!summary.IsSolutionUsable()) {
       usable = false;
       break;

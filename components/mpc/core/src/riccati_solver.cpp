@@ -1,11 +1,12 @@
 // Gauss-Newton SQP with an exact box-constrained QP step (PDAS + Riccati). See riccati_solver.hpp.
 #include <edgefly/mpc/riccati_solver.hpp>
 
-#include <Eigen/Cholesky>
 #include <Eigen/LU>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 
 namespace edgefly::mpc {
@@ -17,6 +18,51 @@ constexpr double kNuMargin = 1.2;   // l1 penalty nu above the largest QP multip
 
 std::size_t idx(int k) { return static_cast<std::size_t>(k); }
 
+// Products with the input Jacobian B that use its structure (see Model::step_jacobians): the thrust
+// column is nonzero only in the velocity rows, the roll / pitch reference columns only in the roll /
+// pitch rows. 5 nonzeros of 24.
+
+/// P * B for P (Rows x 8).
+template <int Rows>
+Eigen::Matrix<double, Rows, kNu> times_B(const Eigen::Matrix<double, Rows, kNx>& P, const InputMat& B) {
+  Eigen::Matrix<double, Rows, kNu> out;
+  out.col(kThrust) = B(kVx, kThrust) * P.col(kVx) + B(kVy, kThrust) * P.col(kVy) + B(kVz, kThrust) * P.col(kVz);
+  out.col(kRollRef) = B(kRoll, kRollRef) * P.col(kRoll);
+  out.col(kPitchRef) = B(kPitch, kPitchRef) * P.col(kPitch);
+  return out;
+}
+
+/// B' * M for M (8 x Cols).
+template <int Cols>
+Eigen::Matrix<double, kNu, Cols> B_transpose_times(const InputMat& B, const Eigen::Matrix<double, kNx, Cols>& M) {
+  Eigen::Matrix<double, kNu, Cols> out;
+  out.row(kThrust) = B(kVx, kThrust) * M.row(kVx) + B(kVy, kThrust) * M.row(kVy) + B(kVz, kThrust) * M.row(kVz);
+  out.row(kRollRef) = B(kRoll, kRollRef) * M.row(kRoll);
+  out.row(kPitchRef) = B(kPitch, kPitchRef) * M.row(kPitch);
+  return out;
+}
+
+/// B * du.
+StateVec B_times(const InputMat& B, const InputVec& du) {
+  StateVec out = StateVec::Zero();
+  out.segment<3>(kVx) = B.block<3, 1>(kVx, kThrust) * du[kThrust];
+  out[kRoll] = B(kRoll, kRollRef) * du[kRollRef];
+  out[kPitch] = B(kPitch, kPitchRef) * du[kPitchRef];
+  return out;
+}
+
+/// A * dx (A's nonzeros: see times_A in model.hpp).
+StateVec A_times(const StateMat& A, const StateVec& dx) {
+  StateVec out;
+  for (int i = 0; i < 3; ++i) {
+    out[kPx + i] = A(kPx + i, kPx + i) * dx[kPx + i] + A(kPx + i, kVx + i) * dx[kVx + i];
+    out[kVx + i] = A(kVx + i, kVx + i) * dx[kVx + i] + A(kVx + i, kRoll) * dx[kRoll] + A(kVx + i, kPitch) * dx[kPitch];
+  }
+  out[kRoll] = A(kRoll, kRoll) * dx[kRoll];
+  out[kPitch] = A(kPitch, kPitch) * dx[kPitch];
+  return out;
+}
+
 }  // namespace
 
 RiccatiSolver::RiccatiSolver(const Params& p)
@@ -25,6 +71,7 @@ RiccatiSolver::RiccatiSolver(const Params& p)
       max_iterations_(p.max_iterations),
       tolerance_(p.tolerance),
       qp_max_iterations_(p.qp_max_iterations),
+      trace_(std::getenv("EDGEFLY_MPC_TRACE") != nullptr),
       x_(idx(n_ + 1), StateVec::Zero()),
       x_try_(idx(n_ + 1), StateVec::Zero()),
       u_(idx(n_), InputVec::Zero()),
@@ -68,6 +115,8 @@ void RiccatiSolver::shift(int steps) {
   for (int k = 0; k <= n_; ++k) x_[idx(k)] = x_[idx(std::min(k + steps, n_))];
   // States past the old horizon are filled in by the first linearisation's defects (multiple
   // shooting): leaving them at the last state costs one SQP iteration of accuracy only at the tail.
+  // (Rolling them out with the repeated last input instead was measured: it shortens the first step
+  // in steady tracking but lets the tail drift in transients, +0.7 SQP iterations per step there.)
 }
 
 void RiccatiSolver::set_warm_start(const std::vector<StateVec>& x, const std::vector<InputVec>& u) {
@@ -159,17 +208,19 @@ bool RiccatiSolver::riccati_pass(const ProblemData& data) {
     const InputVec& u = u_[idx(k)];
     const InputVec& u_prev = k == 0 ? data.u_prev : u_[idx(k - 1)];
 
-    // Products of these sizes (8x8x8) would go through Eigen's general GEMM; coefficient-based
-    // lazy products are several times faster here.
+    // Products with A and B use their sparsity (times_A, A_transpose_times, times_B,
+    // B_transpose_times); the small dense ones are coefficient-based lazy products (Eigen's GEMM
+    // path is several times slower at these sizes).
     const StateVec g = Pxx.lazyProduct(s.d) + px;
     const StateMat PA = times_A<kNx>(Pxx, s.A);
-    const Mat83 PB = Pxx * s.B;
-    Mat38 Qux = s.B.transpose() * PA + times_A<kNu>(Pxw.transpose(), s.A);
+    const Mat83 PB = times_B<kNx>(Pxx, s.B);
+    const Mat38 PxwT = Pxw.transpose();
+    Mat38 Qux = B_transpose_times<kNx>(s.B, PA) + times_A<kNu>(PxwT, s.A);
     Qux.block<1, 2>(kThrust, kRoll) += s.L_ta.transpose();
-    Mat33 Quu = s.B.transpose() * PB;
-    Quu += s.B.transpose() * Pxw + Pxw.transpose() * s.B + Pww;
+    const Mat33 BtPxw = B_transpose_times<kNu>(s.B, Pxw);
+    Mat33 Quu = B_transpose_times<kNu>(s.B, PB) + BtPxw + BtPxw.transpose() + Pww;
     Quu.diagonal() += Wu + Wdu;
-    InputVec qu = s.B.transpose() * g + Pxw.transpose() * s.d + pw;
+    InputVec qu = B_transpose_times<1>(s.B, g) + PxwT.lazyProduct(s.d) + pw;
     qu += Wu.cwiseProduct(u - data.u_ref[idx(k)]) + Wdu.cwiseProduct(u - u_prev);
     // Cross terms with dw = du_{k-1}: Quw = -Wdu, Qww = Wdu, qw = -Wdu (u - u_prev).
 
@@ -192,33 +243,32 @@ bool RiccatiSolver::riccati_pass(const ProblemData& data) {
       rhs_x.row(i).setZero();
       rhs_w.row(i).setZero();
     }
-    // M is 3x3: a Cholesky for the definiteness check, the closed-form inverse for the solves.
-    const Eigen::LLT<Mat33> llt(M);
-    if (llt.info() != Eigen::Success) positive_definite = false;
+    // M is 3x3 and symmetric: positive definite iff its leading principal minors are positive
+    // (Sylvester; what an LLT would check), and the closed-form inverse does the solves.
+    const double m0 = M(0, 0), m1 = M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0);
+    const double det = M.determinant();
+    if (!(m0 > 0.0 && m1 > 0.0 && det > 0.0)) positive_definite = false;
     const Mat33 Minv = M.inverse();
     s.kff = Minv.lazyProduct(rhs_k);
     s.Kx = Minv.lazyProduct(rhs_x);
     s.Kw = Minv.lazyProduct(rhs_w);
     if (k == 0) break;  // dz_0 = 0: V_0 is not needed
 
-    // V_k under the policy (general form, valid for any affine policy).
+    // V_k under the policy. On the free rows M K = -Q_u. and the fixed rows of K are zero, so
+    // K' (Q_u. + Quu K) = 0 and K' (qu + Quu kff) = 0: the general affine-policy update
+    // Q.. + K'Q_u. + Q_u.'K + K'Quu K reduces exactly to Q.. + Q_u.' K (and p = q + Q_u.' kff).
     StateMat Qxx = A_transpose_times<kNx>(s.A, PA);
     Qxx.diagonal() += Wx;
     Qxx.block<2, 2>(kRoll, kRoll) += s.H_att;
-    const StateVec qx = s.A.transpose().lazyProduct(g) + Wx.cwiseProduct(x_[idx(k)] - data.x_ref[idx(k)]);
-    const Mat38 QuuKx = Quu * s.Kx;
-    const Mat33 QuuKw = Quu * s.Kw;
-    const InputVec Quukff = Quu * s.kff;
-    const Mat33 Quw = -Wdu.asDiagonal().toDenseMatrix();
-    const InputVec qw = -Wdu.cwiseProduct(u - u_prev);
-
-    Pxx = Qxx + s.Kx.transpose() * (Qux + QuuKx) + Qux.transpose() * s.Kx;
-    Pxx = 0.5 * (Pxx + Pxx.transpose()).eval();
-    Pxw = s.Kx.transpose() * (Quw + QuuKw) + Qux.transpose() * s.Kw;
-    Pww = Mat33(Wdu.asDiagonal()) + s.Kw.transpose() * (Quw + QuuKw) + Quw.transpose() * s.Kw;
-    Pww = 0.5 * (Pww + Pww.transpose()).eval();
-    px = qx + s.Kx.transpose() * (qu + Quukff) + Qux.transpose() * s.kff;
-    pw = qw + s.Kw.transpose() * (qu + Quukff) + Quw.transpose() * s.kff;
+    const StateVec qx = A_transpose_times<1>(s.A, g) + Wx.cwiseProduct(x_[idx(k)] - data.x_ref[idx(k)]);
+    const StateMat QK = Qux.transpose().lazyProduct(s.Kx);
+    for (int j = 0; j < kNx; ++j)  // symmetric: upper triangle, mirrored
+      for (int i = 0; i <= j; ++i) Pxx(i, j) = Pxx(j, i) = Qxx(i, j) + QK(i, j);
+    Pxw = Qux.transpose().lazyProduct(s.Kw);
+    for (int j = 0; j < kNu; ++j)  // Pww = Wdu - Wdu Kw (Quw = -Wdu), symmetric
+      for (int i = 0; i <= j; ++i) Pww(i, j) = Pww(j, i) = (i == j ? Wdu[i] : 0.0) - Wdu[i] * s.Kw(i, j);
+    px = qx + Qux.transpose().lazyProduct(s.kff);
+    pw = -Wdu.cwiseProduct(u - u_prev + s.kff);
   }
 
   // Forward rollout of the linear dynamics.
@@ -227,13 +277,12 @@ bool RiccatiSolver::riccati_pass(const ProblemData& data) {
   for (int k = 0; k < n_; ++k) {
     Stage& s = stages_[idx(k)];
     s.dx = dx;
-    s.du = s.Kx * dx + s.Kw * dw + s.kff;
+    s.du = s.Kx.lazyProduct(dx) + s.Kw.lazyProduct(dw) + s.kff;
     const auto& act = active_[idx(k)];
     for (int i = 0; i < kNu; ++i)  // exact bound values (no rounding through the solve)
       if (act[static_cast<std::size_t>(i)] != 0)
         s.du[i] = (act[static_cast<std::size_t>(i)] < 0 ? data.u_min[i] : data.u_max[i]) - u_[idx(k)][i];
-    const StateVec dx_next = s.A.lazyProduct(dx) + s.B.lazyProduct(s.du) + s.d;  // lazy: no aliasing
-    dx = dx_next;
+    dx = A_times(s.A, dx) + B_times(s.B, s.du) + s.d;  // A_times / B_times build a new vector: no aliasing
     dw = s.du;
   }
   const StateVec dx_n = dx;
@@ -247,16 +296,41 @@ bool RiccatiSolver::riccati_pass(const ProblemData& data) {
     InputVec gJ = Wu.cwiseProduct(un - data.u_ref[idx(k)]) + Wdu.cwiseProduct(un - un_prev);
     if (k + 1 < n_) gJ -= Wdu.cwiseProduct(u_[idx(k + 1)] + stages_[idx(k + 1)].du - un);
     gJ[kThrust] += s.L_ta.dot(s.dx.segment<2>(kRoll));
-    s.gu = gJ + s.B.transpose().lazyProduct(lam);
+    s.gu = gJ + B_transpose_times<1>(s.B, lam);
     s.lam = lam;  // multiplier of x_{k+1} = F(x_k, u_k): bounds the merit's penalty nu
     if (k >= 1) {
       StateVec gx = Wx.cwiseProduct(x_[idx(k)] + s.dx - data.x_ref[idx(k)]);
       gx.segment<2>(kRoll) += s.H_att * s.dx.segment<2>(kRoll) + s.L_ta * s.du[kThrust];
-      const StateVec lam_k = gx + s.A.transpose().lazyProduct(lam);  // lazy: no aliasing
-      lam = lam_k;
+      lam = gx + A_transpose_times<1>(s.A, lam);  // builds a new vector: no aliasing
     }
   }
   return positive_definite;
+}
+
+double RiccatiSolver::kkt_residual(const ProblemData& data) const {
+  const StateVec Wx = 2.0 * data.q_x;
+  const InputVec Wu = 2.0 * data.q_u;
+  const InputVec Wdu = 2.0 * data.q_du;
+  // Multipliers that make the Lagrangian stationary in every state (adjoint sweep with the Jacobians
+  // of the current linearisation); what remains is the gradient w.r.t. the inputs.
+  StateVec lam = Wx.cwiseProduct(x_[idx(n_)] - data.x_ref[idx(n_)]);
+  double worst = 0.0;
+  for (int k = n_ - 1; k >= 0; --k) {
+    const Stage& s = stages_[idx(k)];
+    const InputVec& u = u_[idx(k)];
+    const InputVec& u_prev = k == 0 ? data.u_prev : u_[idx(k - 1)];
+    InputVec g = Wu.cwiseProduct(u - data.u_ref[idx(k)]) + Wdu.cwiseProduct(u - u_prev);
+    if (k + 1 < n_) g -= Wdu.cwiseProduct(u_[idx(k + 1)] - u);
+    g += B_transpose_times<1>(s.B, lam);
+    for (int i = 0; i < kNu; ++i) {
+      double gi = g[i];
+      if (u[i] <= data.u_min[i]) gi = std::min(gi, 0.0);  // at the lower bound: may only move up
+      if (u[i] >= data.u_max[i]) gi = std::max(gi, 0.0);  // at the upper bound: may only move down
+      worst = std::max(worst, std::abs(gi));
+    }
+    if (k >= 1) lam = Wx.cwiseProduct(x_[idx(k)] - data.x_ref[idx(k)]) + A_transpose_times<1>(s.A, lam);
+  }
+  return worst;
 }
 
 int RiccatiSolver::solve_qp(const ProblemData& data, bool* converged, bool* positive_definite) {
@@ -322,13 +396,19 @@ SolveStats RiccatiSolver::solve(const ProblemData& data) {
   const InputVec Wdu = 2.0 * data.q_du;
   double nu = 0.0;
   double cost = 0.0, l1 = 0.0, dmax = 0.0;
+  // The Hessian of Eq. 2 w.r.t. an input is at least 2 q_u (the rate and state terms only add to it),
+  // so a Newton step is about |projected gradient| / (2 q_u) at most: measured over the benchmark
+  // scenarios, the step after a KKT test was at most 3.8x the residual (<= 5x, the bound below).
+  const double kkt_tolerance = tolerance_ * Wu.minCoeff();
   evaluate(data, x_, u_, &cost, &l1, &dmax);
+  linearise(data, true);
 
   for (int iter = 1; iter <= max_iterations_; ++iter) {
     // Exact Lagrangian Hessian (Newton-type SQP); if it is not positive definite on the free inputs
-    // or gives no descent, this iteration falls back to Gauss-Newton (always convex).
+    // or gives no descent, this iteration falls back to Gauss-Newton (always convex). The
+    // linearisation at the current iterate is done (before the loop or at the end of the last iteration).
     bool qp_ok = false, pd = false;
-    linearise(data, true);
+    const int qp0 = stats.qp_iterations;
     stats.qp_iterations += solve_qp(data, &qp_ok, &pd);
     if (!pd || !qp_ok) {
       clear_curvature();
@@ -389,7 +469,22 @@ SolveStats RiccatiSolver::solve(const ProblemData& data) {
 
     if (qp_ok && alpha * step_max < tolerance_ && dmax < tolerance_) {
       stats.converged = true;
+      if (trace_) std::fprintf(stderr, "it %d qp %d step %.3e alpha %.3g dmax %.3e conv-step\n", iter, stats.qp_iterations - qp0, step_max, alpha, dmax);
       break;
+    }
+    if (iter == max_iterations_) break;
+    // Linearise at the new iterate (the next iteration's QP needs it) and test its KKT conditions:
+    // after a full step of a settled QP, with the defects below tolerance, a projected Lagrangian
+    // input gradient below kkt_tolerance means that the next QP step would be below tolerance (see
+    // kkt_tolerance), so the iteration that would only confirm convergence is skipped.
+    linearise(data, true);
+    if (qp_ok && alpha == 1.0 && dmax < tolerance_) {
+      const double kkt = kkt_residual(data);
+      if (trace_) std::fprintf(stderr, "it %d qp %d step %.3e alpha %.3g dmax %.3e kkt %.3e\n", iter, stats.qp_iterations - qp0, step_max, alpha, dmax, kkt);
+      if (kkt < kkt_tolerance) {
+        stats.converged = true;
+        break;
+      }
     }
   }
 

@@ -64,6 +64,9 @@ class RiccatiSolver final : public Solver {
   /// Eq. 2 cost and defect l1 norm / max of a trajectory.
   void evaluate(const ProblemData& data, const std::vector<StateVec>& x, const std::vector<InputVec>& u,
                 double* cost, double* defect_l1, double* defect_max) const;
+  /// KKT residual of the current iterate with the current linearisation: the largest |projected
+  /// Lagrangian gradient| w.r.t. the inputs for the multipliers that make it stationary in the states.
+  double kkt_residual(const ProblemData& data) const;
   void seed(const ProblemData& data);
   void clear_curvature();
 
@@ -73,6 +76,7 @@ class RiccatiSolver final : public Solver {
   double tolerance_;
   int qp_max_iterations_;
   bool seed_hover_ = true;
+  bool trace_ = false;
   std::vector<StateVec> x_, x_try_;
   std::vector<InputVec> u_, u_try_;
   std::vector<Stage> stages_;
