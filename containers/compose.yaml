@@ -3,6 +3,7 @@
 #   robot: state-publisher (the simulated vehicle), command-relay, reference-generator - profile
 #          "sim"; leave it off and run the robot side on the real vehicle instead
 #   recorder: profile "record", writes a run folder and exits after EDGEFLY_RECORD_S seconds
+#   mpc-standby: profile "standby" (with EDGEFLY_HOT_STANDBY=true), a hot-standby MPC replica
 # Usage (from the repository root):
 #   docker-compose --env-file containers/edgefly.env -f containers/compose.yaml --profile sim up -d
 #   docker-compose --env-file containers/edgefly.env -f containers/compose.yaml --profile sim --profile record up recorder
@@ -48,14 +49,36 @@ services:
 
   mpc:
     <<: *edgefly
+    # Primary replica. With EDGEFLY_HOT_STANDBY=true it writes with EXCLUSIVE ownership (strength 20)
+    # and the relay follows the strongest live writer: add --profile standby for the second replica.
     command: [edgefly-mpc, --config, /etc/edgefly/uav1/mpc.yaml, --namespace, "${EDGEFLY_NAMESPACE:?}",
-              --domain-id, "${EDGEFLY_DOMAIN_ID:?}", --metrics-port, "${EDGEFLY_MPC_PORT:?}", --set, metrics.bind=127.0.0.1]
+              --domain-id, "${EDGEFLY_DOMAIN_ID:?}", --metrics-port, "${EDGEFLY_MPC_PORT:?}", --set, metrics.bind=127.0.0.1,
+              --set, "exclusive_ownership=${EDGEFLY_HOT_STANDBY:?}", --set, ownership_strength=20]
     restart: unless-stopped
     depends_on:
       discovery: {condition: service_healthy}
     healthcheck:
       # 1 s: the restart test measures kill -> healthy with this resolution.
       test: [CMD, edgefly-healthz, "${EDGEFLY_MPC_PORT:?}"]
+      interval: 1s
+      timeout: 2s
+      retries: 3
+      start_period: 20s
+
+  mpc-standby:
+    <<: *edgefly
+    # Hot-standby replica (profile standby, needs EDGEFLY_HOT_STANDBY=true so that the primary and the
+    # relay use EXCLUSIVE ownership too; otherwise the relay's reader does not match this writer and
+    # warns). Weaker (10): it is played only while the primary is dead or hung (docs/resilience.md).
+    profiles: [standby]
+    command: [edgefly-mpc, --config, /etc/edgefly/uav1/mpc.yaml, --namespace, "${EDGEFLY_NAMESPACE:?}",
+              --domain-id, "${EDGEFLY_DOMAIN_ID:?}", --metrics-port, "${EDGEFLY_MPC_STANDBY_PORT:?}", --set, metrics.bind=127.0.0.1,
+              --set, exclusive_ownership=true, --set, ownership_strength=10, --set, controller_id=mpc-standby]
+    restart: unless-stopped
+    depends_on:
+      discovery: {condition: service_healthy}
+    healthcheck:
+      test: [CMD, edgefly-healthz, "${EDGEFLY_MPC_STANDBY_PORT:?}"]
       interval: 1s
       timeout: 2s
       retries: 3
@@ -80,7 +103,8 @@ services:
     <<: *edgefly
     profiles: [sim]
     command: [edgefly-command-relay, --config, /etc/edgefly/uav1/command_relay.yaml, --namespace, "${EDGEFLY_NAMESPACE:?}",
-              --domain-id, "${EDGEFLY_DOMAIN_ID:?}", --metrics-port, "${EDGEFLY_RELAY_PORT:?}", --set, metrics.bind=127.0.0.1]
+              --domain-id, "${EDGEFLY_DOMAIN_ID:?}", --metrics-port, "${EDGEFLY_RELAY_PORT:?}", --set, metrics.bind=127.0.0.1,
+              --set, "exclusive_ownership=${EDGEFLY_HOT_STANDBY:?}"]
     restart: "no"
     depends_on:
       discovery: {condition: service_healthy}
@@ -116,7 +140,7 @@ services:
     command: [edgefly-recorder, --config, /etc/edgefly/uav1/recorder.yaml, --namespace, "${EDGEFLY_NAMESPACE:?}",
               --domain-id, "${EDGEFLY_DOMAIN_ID:?}", --metrics-port, "${EDGEFLY_RECORDER_PORT:?}", --set, metrics.bind=127.0.0.1,
               --duration, "${EDGEFLY_RECORD_S:?}", --set, "output_dir=/var/lib/edgefly/runs/${EDGEFLY_RUN_NAME:?}",
-              --set, "cpu.cgroups=\"${EDGEFLY_RECORDER_CPU_CGROUPS}\""]
+              --set, "cpu.cgroups=\"${EDGEFLY_RECORDER_CPU_CGROUPS}\"", --set, "exclusive_ownership=${EDGEFLY_HOT_STANDBY:?}"]
     # Ends by itself after EDGEFLY_RECORD_S: never restarted.
     restart: "no"
     depends_on:

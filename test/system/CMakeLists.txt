@@ -18,6 +18,10 @@ foreach(t IN ITEMS compose_loop compose_restart)
   add_test(NAME system.docker.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker/${t}.sh)
   set_tests_properties(system.docker.${t} PROPERTIES LABELS system TIMEOUT 4200 RUN_SERIAL TRUE)
 endforeach()
+# The same crash with the hot-standby replica running (compose profile standby).
+add_test(NAME system.docker.compose_standby COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker/compose_restart.sh)
+set_tests_properties(system.docker.compose_standby PROPERTIES LABELS system TIMEOUT 4200 RUN_SERIAL TRUE
+  ENVIRONMENT "EDGEFLY_RESTART_STANDBY=1")
 # The fault-injection suite (docs/resilience.md); the fuzz run is registered from test/fuzz.
 add_subdirectory(resilience)
 

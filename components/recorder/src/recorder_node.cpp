@@ -33,6 +33,9 @@ void RecorderConfig::bind(params::Table& t) {
   t.add("cpu.processes", &cpu_processes, "comma-separated process names to sample CPU of (per process)");
   t.add("cpu.cgroups", &cpu_cgroups, "comma-separated name=cgroup-folder pairs to sample CPU of (containers)");
   t.add("wait_for_data_s", &wait_for_data_s, "fail if no odometry arrives within this many seconds", 1.0, 3600.0);
+  t.add("exclusive_ownership", &exclusive_ownership,
+        "read mpc/command with EXCLUSIVE ownership, as the relay does under hot standby (then command.csv holds the "
+        "played replica's commands; a SHARED reader matches no EXCLUSIVE writer)");
 }
 
 namespace {
@@ -184,8 +187,10 @@ struct RecorderNode::Impl {
           if (first_ref_ns == 0) first_ref_ns = s0.t_ns;
           for (const auto& s : pv.samples) ref[s.t_ns] = s.p_W;
         });
+    dds::Qos cmd_qos = stream;
+    cmd_qos.exclusive_ownership = config.exclusive_ownership;
     cmd_reader = std::make_unique<decltype(cmd_reader)::element_type>(
-        p, ctx.topic("mpc/command"), stream, [this](const edgefly::msg::MpcCommand& m, const dds::SampleMeta&) {
+        p, ctx.topic("mpc/command"), cmd_qos, [this](const edgefly::msg::MpcCommand& m, const dds::SampleMeta&) {
           const bool has = !m.plan().empty();
           cmd_csv->row(rel_s(now_wall_ns()), m.controller_id(), m.seq(), int(m.status()), m.iterations(), m.cost(),
                        has ? m.plan()[0].thrust_mps2() : NAN, has ? m.plan()[0].roll_rad() : NAN,

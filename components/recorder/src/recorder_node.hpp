@@ -21,6 +21,7 @@ struct RecorderConfig {
   std::string cpu_processes = "edgefly-mpc";  // comma-separated process names (comm) to sample
   std::string cpu_cgroups;             // comma-separated name=/sys/fs/cgroup/... folders to sample
   double wait_for_data_s = 30.0;       // give up (exit 1) if no odometry arrives within this
+  bool exclusive_ownership = false;  // read mpc/command as the relay does under hot standby
   void bind(params::Table& t);
 };
 

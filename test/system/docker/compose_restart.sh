@@ -8,14 +8,25 @@
 #   container (RestartCount 1); the loop came back (relay.final_state NOMINAL) within 5 s of the
 #   kill (first NOMINAL after the kill in relay_status.csv). Prints the outage gap
 #   (relay.max_command_gap_ms), kill -> container running, kill -> healthy, kill -> NOMINAL.
+# With EDGEFLY_RESTART_STANDBY=1 (ctest system.docker.compose_standby) the hot-standby replica runs
+# beside it (--profile standby, EDGEFLY_HOT_STANDBY=true: EXCLUSIVE ownership everywhere) and the
+# checks are the hot-standby ones instead: the relay never leaves NOMINAL/COAST, the standby is
+# played (relay.active_controllers), the command gap stays <= 100 ms and the error <= 0.2 m.
 # Why not `docker kill`: Docker records it as a manual stop and never restarts the container
 # (any restart policy); a crash is the process dying on its own, here a SIGKILL from the host.
 # Removes every container it made (trap), also on failure.
 # shellcheck source=test/system/docker/lib.sh
 source "$(dirname "$0")/lib.sh"
-setup_project 25000 72
+standby=${EDGEFLY_RESTART_STANDBY:-0}
+if [ "$standby" = 1 ]; then setup_project 25200 73; else setup_project 25000 72; fi
 ensure_engine_and_image
 export EDGEFLY_TRAJECTORY=circle EDGEFLY_RUN_NAME=restart
+if [ "$standby" = 1 ]; then
+  export EDGEFLY_HOT_STANDBY=true
+  EXTRA_PROFILES=(--profile standby)
+  EXTRA_EDGE_SERVICES=(mpc-standby)
+  log "hot standby: mpc (strength 20) + mpc-standby (10), EXCLUSIVE ownership"
+fi
 kill_at=${EDGEFLY_RESTART_KILL_AT_S:-12}
 after=${EDGEFLY_RESTART_AFTER_S:-13}
 start_loop
@@ -74,6 +85,22 @@ echo "     rtt_ms median $(j timing.rtt_ms.median), states_visited $(j relay.sta
 echo "     kill -> relay left NOMINAL: $t_detect_ms ms; kill -> NOMINAL again: $t_nominal_ms ms; kill -> MPC healthy: $(ms "$t_healthy") ms"
 echo "     outage gap relay.max_command_gap_ms = $(j relay.max_command_gap_ms)"
 visited=$(j relay.states_visited)
+if [ "$standby" = 1 ]; then
+  if grep -qE 'FALLBACK|LAND' <<<"$seq$visited"; then
+    echo "FAIL relay left NOMINAL/COAST with a standby running: after the kill $seq, states_visited $visited"; CHECK_FAILED=1
+  else echo "ok   relay stayed NOMINAL/COAST: after the kill $seq (states_visited $visited)"; fi
+  if grep -q '"mpc-standby"' <<<"$(j relay.active_controllers)"; then
+    echo "ok   the standby was played: relay.active_controllers $(j relay.active_controllers)"
+  else echo "FAIL the standby was never played: relay.active_controllers $(j relay.active_controllers)"; CHECK_FAILED=1; fi
+  check relay.max_command_gap_ms "$(j relay.max_command_gap_ms)" '<=' 100
+  check tracking.max_error_after_ramp_m "$(j tracking.max_error_after_ramp_m)" '<=' 0.2
+  check RestartCount "$(docker inspect -f '{{.RestartCount}}' "$mpc")" '>=' 1
+  final=$(j relay.final_state)
+  if [ "$final" = NOMINAL ]; then echo "ok   relay.final_state = NOMINAL"; else echo "FAIL relay.final_state = $final (want NOMINAL)"; CHECK_FAILED=1; fi
+  [ "$CHECK_FAILED" = 0 ] || fail "hot-standby failover not as required (numbers above)"
+  log "PASS"
+  exit 0
+fi
 # Both: the summary's set, and the states right after the kill (load alone can cause COAST blips).
 if grep -qE '"(COAST|FALLBACK)"' <<<"$visited" && grep -qE 'COAST|FALLBACK' <<<"$seq"; then
   echo "ok   relay bridged the outage with COAST/FALLBACK: $seq (states_visited $visited)"

@@ -63,12 +63,13 @@ setup_project() {
   export ROS_DISCOVERY_SERVER="127.0.0.1:$EDGEFLY_DISCOVERY_PORT"
   export EDGEFLY_STATE_PUBLISHER_PORT=$((base + 101)) EDGEFLY_REFERENCE_PORT=$((base + 102))
   export EDGEFLY_MPC_PORT=$((base + 103)) EDGEFLY_RELAY_PORT=$((base + 104)) EDGEFLY_RECORDER_PORT=$((base + 105))
+  export EDGEFLY_MPC_STANDBY_PORT=$((base + 106))
   export EDGEFLY_RUNS_DIR="$WORK/runs" EDGEFLY_BRINGUP_DIR="$REPO_ROOT/bringup"
   # The transport: the env file's unless the caller exported one.
   : "${EDGEFLY_IPC:=$(sed -n 's/^EDGEFLY_IPC=//p' "$ENV_FILE")}" "${EDGEFLY_DDS_PROFILE:=$(sed -n 's/^EDGEFLY_DDS_PROFILE=//p' "$ENV_FILE")}"
   export EDGEFLY_IPC EDGEFLY_DDS_PROFILE
   local p
-  for p in $((base + 101)) $((base + 102)) $((base + 103)) $((base + 104)) $((base + 105)); do
+  for p in $((base + 101)) $((base + 102)) $((base + 103)) $((base + 104)) $((base + 105)) $((base + 106)); do
     if (exec 3<>"/dev/tcp/127.0.0.1/$p") 2>/dev/null; then fail "port $p already answers on this host (another run?)"; fi
   done
   if grep -q "$(printf ':%04X ' "$EDGEFLY_DISCOVERY_PORT")" /proc/net/udp 2>/dev/null; then
@@ -78,9 +79,12 @@ setup_project() {
   trap 'echo "$TEST_NAME: interrupted"; exit 130' INT TERM
 }
 
+# Extra compose profiles and the services start_loop brings up with the MPC (e.g. standby).
+EXTRA_PROFILES=()
+EXTRA_EDGE_SERVICES=()
 dc() {
   timeout "${DC_TIMEOUT:-180}" "${COMPOSE_BIN[@]}" -p "$PROJECT" --env-file "$ENV_FILE" -f "$COMPOSE_FILE" \
-    --profile sim --profile record "$@"
+    --profile sim --profile record "${EXTRA_PROFILES[@]}" "$@"
 }
 
 # Every container's log into the run folder (one compose call); on failure also the last lines.
@@ -88,7 +92,7 @@ save_logs() {
   DC_TIMEOUT=60 dc logs --no-color --timestamps > "$WORK/compose.log" 2>&1 || true
   if [ "${1:-}" = show ]; then
     local s
-    for s in discovery mpc state-publisher command-relay reference-generator recorder; do
+    for s in discovery mpc "${EXTRA_EDGE_SERVICES[@]}" state-publisher command-relay reference-generator recorder; do
       echo "--- $s (last 10 lines)"; grep "^${s}_1 " "$WORK/compose.log" | tail -n 10 || true
     done
   fi
@@ -157,9 +161,10 @@ cgroup_of() {
 # when the reference generator is healthy (= the trajectory is being published).
 start_loop() {
   export EDGEFLY_RECORD_S=${EDGEFLY_RECORD_S:-300}
-  log "up: discovery mpc state-publisher command-relay (project $PROJECT, domain $EDGEFLY_DOMAIN_ID, discovery :$EDGEFLY_DISCOVERY_PORT, ipc $EDGEFLY_IPC, $EDGEFLY_DDS_PROFILE)"
-  dc up -d discovery mpc state-publisher command-relay > "$WORK/up.log" 2>&1 || { cat "$WORK/up.log"; fail "docker-compose up failed"; }
-  wait_healthy 90 discovery mpc state-publisher command-relay
+  local edge=(discovery mpc "${EXTRA_EDGE_SERVICES[@]}")
+  log "up: ${edge[*]} state-publisher command-relay (project $PROJECT, domain $EDGEFLY_DOMAIN_ID, discovery :$EDGEFLY_DISCOVERY_PORT, ipc $EDGEFLY_IPC, $EDGEFLY_DDS_PROFILE)"
+  dc up -d "${edge[@]}" state-publisher command-relay > "$WORK/up.log" 2>&1 || { cat "$WORK/up.log"; fail "docker-compose up failed"; }
+  wait_healthy 90 "${edge[@]}" state-publisher command-relay
   if [ -n "${WITH_MPC_CGROUP:-}" ]; then
     local cg; cg=$(cgroup_of "$(cid_of mpc)") || fail "no cgroup v2 cpu.stat for the MPC container"
     export EDGEFLY_RECORDER_CPU_CGROUPS="mpc=/host$cg"

@@ -8,16 +8,19 @@
 #include <ceres/problem.h>
 #include <ceres/solver.h>
 
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
-#include <string>
-#include <cstdio>
-#include <cstdlib>
 
 namespace edgefly::mpc {
 namespace {
 
 std::size_t idx(int k) { return static_cast<std::size_t>(k); }
+
+constexpr double kDampedTrustRegionRadius = 1e8;  // initial LM radius of the outer iterations after the first
 
 }  // namespace
 
@@ -34,6 +37,15 @@ CeresSolver::CeresSolver(const Params& p)
       lambda_(idx(n_), StateVec::Zero()),
       x_(idx(n_ + 1), StateVec::Zero()),
       u_(idx(n_), InputVec::Zero()) {
+#ifdef __GLIBC__
+  // Every Solve allocates and frees its Jacobian, normal equations and factor (Ceres 2.1 keeps no
+  // state between Solve calls). With glibc's default 128 KiB trim threshold the freed heap top is
+  // given back to the kernel after each Solve and page-faulted in again by the next one: about 1 ms
+  // per solve at N = 100 (measured). Keeping a top pad makes the heap retain those pages. This is a
+  // process-wide allocator setting (RSS stays up to kHeapTopPad higher), made only by this backend.
+  constexpr int kHeapTopPad = 16 << 20;
+  mallopt(M_TOP_PAD, kHeapTopPad);
+#endif
   problem_ = std::make_unique<ceres::Problem>();
   ceres::Problem& pr = *problem_;
   for (int k = 0; k <= n_; ++k) pr.AddParameterBlock(x_[idx(k)].data(), kNx);
@@ -121,8 +133,13 @@ SolveStats CeresSolver::solve(const ProblemData& data) {
   options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   options.minimizer_type = ceres::TRUST_REGION;
   options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  // Ceres 2.1 resets the trust region every Solve: start it large so LM begins as Gauss-Newton.
-  options.initial_trust_region_radius = 1e8;
+  // Ceres 2.1 resets the trust region every Solve. The first Solve of a step starts it at its maximum
+  // so that LM begins as Gauss-Newton from the warm start (damping only after a rejected step): with
+  // 1e8 the steps were still damped, 5 LM iterations per steady-tracking step instead of 3. Further
+  // outer (multiplier) iterations only happen when the first Solve left defects, in practice on
+  // saturated transients; there the damped start (1e8) is kept: undamped, the steps that Ceres clips
+  // to the input bounds left 3.6x larger defects (measured, docs/mpc.md).
+  options.initial_trust_region_radius = options.max_trust_region_radius;
   options.max_num_iterations = max_iterations_;
   options.function_tolerance = 1e-12;
   options.gradient_tolerance = 1e-12;
@@ -130,32 +147,14 @@ SolveStats CeresSolver::solve(const ProblemData& data) {
   options.num_threads = 1;
   options.logging_type = ceres::SILENT;
   options.minimizer_progress_to_stdout = false;
-  if (const char* e = std::getenv("XLIB")) {
-    const std::string v = e;
-    if (v == "eigen") options.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
-    if (v == "cx") options.sparse_linear_algebra_library_type = ceres::CX_SPARSE;
-    if (v == "suite") options.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
-  }
-  if (const char* e = std::getenv("XFTOL")) options.function_tolerance = std::atof(e);
-  if (const char* e = std::getenv("XGTOL")) options.gradient_tolerance = std::atof(e);
-  if (const char* e = std::getenv("XPTOL")) options.parameter_tolerance = std::atof(e);
-  if (const char* e = std::getenv("XMAXIT")) options.max_num_iterations = std::atoi(e);
-  if (std::getenv("XNOJAC")) options.jacobi_scaling = false;
-  if (std::getenv("XPOST")) options.use_postordering = true;
-  if (const char* e = std::getenv("XTR")) options.initial_trust_region_radius = std::atof(e);
-  if (std::getenv("XPROG")) { options.minimizer_progress_to_stdout = true; options.logging_type = ceres::PER_MINIMIZER_ITERATION; }
-  if (std::getenv("XSCHUR")) options.linear_solver_type = ceres::SPARSE_SCHUR;
-  if (std::getenv("XDSCHUR")) options.linear_solver_type = ceres::DENSE_SCHUR;
-  if (std::getenv("XDOGLEG")) options.trust_region_strategy_type = ceres::DOGLEG;
-  if (std::getenv("XDUMPOPT")) { std::fprintf(stderr, "lib %d\n", (int)options.sparse_linear_algebra_library_type); }
 
   bool usable = true, last_converged = false;
   double defect = 0.0;
   for (int outer = 0; outer < outer_iterations_; ++outer) {
     ceres::Solver::Summary summary;
+    if (outer > 0) options.initial_trust_region_radius = kDampedTrustRegionRadius;
     ceres::Solve(options, problem_.get(), &summary);
     stats.iterations += summary.num_successful_steps + summary.num_unsuccessful_steps;
-    if (std::getenv("EDGEFLY_MPC_TRACE")) std::fprintf(stderr, "outer %d it %d pre %.0f min %.0f lin %.0f res %.0f jac %.0f post %.0f total %.0f us term %d\n", outer, summary.num_successful_steps + summary.num_unsuccessful_steps, 1e6*summary.preprocessor_time_in_seconds, 1e6*summary.minimizer_time_in_seconds, 1e6*summary.linear_solver_time_in_seconds, 1e6*summary.residual_evaluation_time_in_seconds, 1e6*summary.jacobian_evaluation_time_in_seconds, 1e6*summary.postprocessor_time_in_seconds, 1e6*summary.total_time_in_seconds, (int)summary.termination_type);
     if (!summary.IsSolutionUsable()) {
       usable = false;
       break;

@@ -5,8 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 
 namespace edgefly::mpc {
@@ -71,7 +69,6 @@ RiccatiSolver::RiccatiSolver(const Params& p)
       max_iterations_(p.max_iterations),
       tolerance_(p.tolerance),
       qp_max_iterations_(p.qp_max_iterations),
-      trace_(std::getenv("EDGEFLY_MPC_TRACE") != nullptr),
       x_(idx(n_ + 1), StateVec::Zero()),
       x_try_(idx(n_ + 1), StateVec::Zero()),
       u_(idx(n_), InputVec::Zero()),
@@ -408,7 +405,6 @@ SolveStats RiccatiSolver::solve(const ProblemData& data) {
     // or gives no descent, this iteration falls back to Gauss-Newton (always convex). The
     // linearisation at the current iterate is done (before the loop or at the end of the last iteration).
     bool qp_ok = false, pd = false;
-    const int qp0 = stats.qp_iterations;
     stats.qp_iterations += solve_qp(data, &qp_ok, &pd);
     if (!pd || !qp_ok) {
       clear_curvature();
@@ -469,7 +465,6 @@ SolveStats RiccatiSolver::solve(const ProblemData& data) {
 
     if (qp_ok && alpha * step_max < tolerance_ && dmax < tolerance_) {
       stats.converged = true;
-      if (trace_) std::fprintf(stderr, "it %d qp %d step %.3e alpha %.3g dmax %.3e conv-step\n", iter, stats.qp_iterations - qp0, step_max, alpha, dmax);
       break;
     }
     if (iter == max_iterations_) break;
@@ -480,7 +475,6 @@ SolveStats RiccatiSolver::solve(const ProblemData& data) {
     linearise(data, true);
     if (qp_ok && alpha == 1.0 && dmax < tolerance_) {
       const double kkt = kkt_residual(data);
-      if (trace_) std::fprintf(stderr, "it %d qp %d step %.3e alpha %.3g dmax %.3e kkt %.3e\n", iter, stats.qp_iterations - qp0, step_max, alpha, dmax, kkt);
       if (kkt < kkt_tolerance) {
         stats.converged = true;
         break;

@@ -76,7 +76,6 @@ class RiccatiSolver final : public Solver {
   double tolerance_;
   int qp_max_iterations_;
   bool seed_hover_ = true;
-  bool trace_ = false;
   std::vector<StateVec> x_, x_try_;
   std::vector<InputVec> u_, u_try_;
   std::vector<Stage> stages_;
