@@ -6,7 +6,9 @@
 //   saturated  repeated 3 m set-point jumps from rest (every 2.5 s between (0,0,2) and (2,-2,3)),
 //              so that tilt and thrust bounds are active during each transient.
 // Per step, a separate fully converged riccati solve (200 SQP iterations, tolerance 1e-12, not
-// timed) of the very same problem gives the first-input error of the timed solve.
+// timed) of the very same problem gives the first-input error of the timed solve; its optimality is
+// checked independently of the riccati code by projected_gradient_norm (column refkkt, the largest
+// over all steps).
 #include <edgefly/mpc/controller.hpp>
 #include <edgefly/mpc/riccati_solver.hpp>
 
@@ -83,6 +85,7 @@ struct Row {
   double input_err_median = 0, input_err_p99 = 0, input_err_max = 0;
   double saturated_fraction = 0, tracking_rms_m = 0;
   int safe_plans = 0, max_iteration_plans = 0, reference_not_converged = 0;
+  double reference_kkt_max = 0;  // largest projected gradient of the reference solves (problem.cpp, independent of riccati)
 };
 
 Row run(const std::string& backend, const std::string& scenario, int horizon, int steps) {
@@ -134,6 +137,7 @@ Row run(const std::string& backend, const std::string& scenario, int horizon, in
     exact.shift(1);
     const SolveStats es = exact.solve(controller.problem());
     row.reference_not_converged += es.converged ? 0 : 1;
+    row.reference_kkt_max = std::max(row.reference_kkt_max, projected_gradient_norm(controller.problem(), exact.inputs()));
     if (r.status != Status::kSafePlan) {
       const InputVec u0(r.plan[0].thrust_mps2, r.plan[0].roll_rad, r.plan[0].pitch_rad);
       errs.push_back((u0 - exact.inputs()[0]).cwiseAbs().maxCoeff());
@@ -183,18 +187,19 @@ int main(int argc, char** argv) {
 
   try {
     std::vector<Row> rows;
-    std::printf("%-8s %-10s %4s %6s | %9s %9s %9s | %6s | %9s | %9s %9s | %5s %8s %4s %4s\n", "backend", "scenario",
-                "N", "steps", "median_us", "p99_us", "max_us", "iters", "maxdefect", "u0err_p99", "u0err_max",
-                "sat%", "rms_m", "safe", "maxit");
+    std::printf("%-8s %-10s %4s %6s | %9s %9s %9s | %6s | %9s | %9s %9s | %5s %8s %4s %4s | %8s\n", "backend",
+                "scenario", "N", "steps", "median_us", "p99_us", "max_us", "iters", "maxdefect", "u0err_p99",
+                "u0err_max", "sat%", "rms_m", "safe", "maxit", "refkkt");
     for (const auto& b : split(backends))
       for (const auto& sc : split(scenarios))
         for (const auto& h : split(horizons)) {
           const Row r = run(b, sc, std::stoi(h), steps);
           rows.push_back(r);
-          std::printf("%-8s %-10s %4d %6d | %9.1f %9.1f %9.1f | %6.2f | %9.2e | %9.2e %9.2e | %5.1f %8.4f %4d %4d\n",
-                      r.backend.c_str(), r.scenario.c_str(), r.horizon, r.steps, r.median_us, r.p99_us, r.max_us,
-                      r.mean_iterations, r.max_defect, r.input_err_p99, r.input_err_max, 100.0 * r.saturated_fraction,
-                      r.tracking_rms_m, r.safe_plans, r.max_iteration_plans);
+          std::printf(
+              "%-8s %-10s %4d %6d | %9.1f %9.1f %9.1f | %6.2f | %9.2e | %9.2e %9.2e | %5.1f %8.4f %4d %4d | %8.1e\n",
+              r.backend.c_str(), r.scenario.c_str(), r.horizon, r.steps, r.median_us, r.p99_us, r.max_us,
+              r.mean_iterations, r.max_defect, r.input_err_p99, r.input_err_max, 100.0 * r.saturated_fraction,
+              r.tracking_rms_m, r.safe_plans, r.max_iteration_plans, r.reference_kkt_max);
           std::fflush(stdout);
         }
     if (!json_path.empty()) {
@@ -206,7 +211,8 @@ int main(int argc, char** argv) {
                        {"first_input_error", {{"median", r.input_err_median}, {"p99", r.input_err_p99}, {"max", r.input_err_max}}},
                        {"saturated_fraction", r.saturated_fraction}, {"tracking_rms_m", r.tracking_rms_m},
                        {"safe_plans", r.safe_plans}, {"max_iteration_plans", r.max_iteration_plans},
-                       {"reference_not_converged", r.reference_not_converged}});
+                       {"reference_not_converged", r.reference_not_converged},
+                       {"reference_kkt_max", r.reference_kkt_max}});
       std::ofstream f(json_path);
       if (!f) throw std::runtime_error("--json: cannot write " + json_path);
       f << nlohmann::json{{"benchmark", "edgefly-mpc-bench"}, {"dt_s", 0.01}, {"results", out}}.dump(2) << "\n";
