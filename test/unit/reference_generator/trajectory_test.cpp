@@ -40,6 +40,27 @@ TEST(ReferenceGeneratorTrajectory, CircleMatchesAnalyticValues) {
   EXPECT_TRUE(std::isinf(tr.duration_s()));
 }
 
+// A fleet flies phase-shifted copies: the same curve, started phase_rad further on.
+TEST(ReferenceGeneratorTrajectory, PhaseShiftsCircleHelixAndFigureEight) {
+  for (const std::string type : {"circle", "helix", "figure8"}) {
+    Params p = no_ramp(type);
+    const Trajectory base = Trajectory::from_params(p);
+    p.phase_rad = kPi / 2;
+    const Trajectory shifted = Trajectory::from_params(p);
+    const double quarter_s = 20.0 / 4;  // every default period is 20 s
+    for (double t : {0.0, 3.3, 11.0}) {
+      Eigen::Vector3d want = base.sample(t + quarter_s).p_W;
+      if (type == "helix") want.z() = base.sample(t).p_W.z();  // the climb is in time, not in phase
+      expect_vec(shifted.sample(t).p_W, want, 1e-9, type + " p(" + std::to_string(t) + ")");
+      Eigen::Vector3d v_want = base.sample(t + quarter_s).v_W;
+      v_want.z() = base.sample(t).v_W.z();
+      expect_vec(shifted.sample(t).v_W, v_want, 1e-9, type + " v(" + std::to_string(t) + ")");
+    }
+  }
+  EXPECT_NEAR(Trajectory::from_params([] { Params p = no_ramp("circle"); p.phase_rad = kPi; return p; }()).sample(0.0).p_W.x(),
+              -2.0, 1e-12) << "phase pi starts on -x";
+}
+
 TEST(ReferenceGeneratorTrajectory, HelixClimbsOneToFiveMetresOverEightySeconds) {
   const Trajectory tr = Trajectory::from_params(no_ramp("helix"));
   const ReferenceSample s0 = tr.sample(0.0), s40 = tr.sample(40.0), s80 = tr.sample(80.0), s90 = tr.sample(90.0);

@@ -8,9 +8,13 @@ namespace edgefly::reference {
 void bind(params::Table& t, Params& p) {
   constexpr double kInf = params::Table::kInf;
   constexpr double kTiny = 1e-3;  // lower bound of sizes and periods: zero would divide by zero
+  constexpr double kPi = 3.14159265358979323846;
   t.add("type", &p.type, "trajectory", {"hover", "step", "circle", "helix", "figure8", "waypoints"});
   t.add("centre_xy_m", &p.centre_xy_m, "[m] world x, y of the trajectory centre", 2);
   t.add("altitude_m", &p.altitude_m, "[m] world z of hover, step, circle and figure8", -kInf, kInf);
+  t.add("phase_rad", &p.phase_rad,
+        "[rad] angle at t = 0 of circle, helix and figure8 (theta = w t + phase): phase-shifted vehicles of a fleet",
+        -2.0 * kPi, 2.0 * kPi);
   t.add("circle.radius_m", &p.circle.radius_m, "[m] circle radius", kTiny, kInf);
   t.add("circle.period_s", &p.circle.period_s, "[s] one revolution", kTiny, kInf);
   t.add("helix.radius_m", &p.helix.radius_m, "[m] helix radius", kTiny, kInf);

@@ -58,13 +58,13 @@ class StepPath final : public Path {
   double time_s_;
 };
 
-// p = c + R [cos wt, sin wt]; z = z(t) (constant, or the helix climb).
+// p = c + R [cos th, sin th], th = wt + phase; z = z(t) (constant, or the helix climb).
 class CirclePath : public Path {
  public:
-  CirclePath(const Eigen::Vector2d& c, double radius_m, double period_s, double z_m)
-      : c_(c), r_(radius_m), w_(2.0 * kPi / period_s), period_s_(period_s), z_m_(z_m) {}
+  CirclePath(const Eigen::Vector2d& c, double radius_m, double period_s, double z_m, double phase_rad)
+      : c_(c), r_(radius_m), w_(2.0 * kPi / period_s), period_s_(period_s), z_m_(z_m), phase_(phase_rad) {}
   PathState at(double t_s) const override {
-    const double th = w_ * t_s, c = std::cos(th), s = std::sin(th);
+    const double th = w_ * t_s + phase_, c = std::cos(th), s = std::sin(th);
     PathState st;
     st.p_W = {c_.x() + r_ * c, c_.y() + r_ * s, z_m_};
     st.v_W = {-r_ * w_ * s, r_ * w_ * c, 0.0};
@@ -76,14 +76,15 @@ class CirclePath : public Path {
 
  protected:
   Eigen::Vector2d c_;
-  double r_, w_, period_s_, z_m_;
+  double r_, w_, period_s_, z_m_, phase_;
 };
 
 // The circle climbing linearly z0 -> z1 over D, then circling at z1 (the paper's helix).
 class HelixPath final : public CirclePath {
  public:
-  HelixPath(const Eigen::Vector2d& c, double radius_m, double period_s, double z0_m, double z1_m, double climb_s)
-      : CirclePath(c, radius_m, period_s, z0_m), z1_m_(z1_m), climb_s_(climb_s) {}
+  HelixPath(const Eigen::Vector2d& c, double radius_m, double period_s, double z0_m, double z1_m, double climb_s,
+            double phase_rad)
+      : CirclePath(c, radius_m, period_s, z0_m, phase_rad), z1_m_(z1_m), climb_s_(climb_s) {}
   PathState at(double t_s) const override {
     PathState st = CirclePath::at(t_s);
     if (t_s < climb_s_) {
@@ -100,13 +101,13 @@ class HelixPath final : public CirclePath {
   double z1_m_, climb_s_;
 };
 
-// Lissajous 1:2 figure-eight: x = cx + Ax sin wt, y = cy + Ay sin 2wt.
+// Lissajous 1:2 figure-eight: x = cx + Ax sin th, y = cy + Ay sin 2th, th = wt + phase.
 class Figure8Path final : public Path {
  public:
-  Figure8Path(const Eigen::Vector2d& c, double ax_m, double ay_m, double period_s, double z_m)
-      : c_(c), ax_(ax_m), ay_(ay_m), w_(2.0 * kPi / period_s), period_s_(period_s), z_m_(z_m) {}
+  Figure8Path(const Eigen::Vector2d& c, double ax_m, double ay_m, double period_s, double z_m, double phase_rad)
+      : c_(c), ax_(ax_m), ay_(ay_m), w_(2.0 * kPi / period_s), period_s_(period_s), z_m_(z_m), phase_(phase_rad) {}
   PathState at(double t_s) const override {
-    const double th = w_ * t_s;
+    const double th = w_ * t_s + phase_;
     PathState st;
     st.p_W = {c_.x() + ax_ * std::sin(th), c_.y() + ay_ * std::sin(2 * th), z_m_};
     st.v_W = {ax_ * w_ * std::cos(th), 2 * ay_ * w_ * std::cos(2 * th), 0.0};
@@ -118,7 +119,7 @@ class Figure8Path final : public Path {
 
  private:
   Eigen::Vector2d c_;
-  double ax_, ay_, w_, period_s_, z_m_;
+  double ax_, ay_, w_, period_s_, z_m_, phase_;
 };
 
 // Minimum-jerk spline through the waypoints (x, y, z and an unwrapped yaw axis).
@@ -231,13 +232,14 @@ Trajectory Trajectory::from_params(const Params& p) {
   const Eigen::Vector3d hover(c.x(), c.y(), p.altitude_m);
   if (p.type == "hover") impl->base = std::make_shared<HoverPath>(hover);
   else if (p.type == "step") impl->base = std::make_shared<StepPath>(hover, vec3(p.step.offset_m, "step.offset_m"), p.step.time_s);
-  else if (p.type == "circle") impl->base = std::make_shared<CirclePath>(c, p.circle.radius_m, p.circle.period_s, p.altitude_m);
+  else if (p.type == "circle") impl->base = std::make_shared<CirclePath>(c, p.circle.radius_m, p.circle.period_s, p.altitude_m,
+                                                                          p.phase_rad);
   else if (p.type == "helix")
     impl->base = std::make_shared<HelixPath>(c, p.helix.radius_m, p.helix.period_s, p.helix.z_start_m, p.helix.z_end_m,
-                                             p.helix.duration_s);
+                                             p.helix.duration_s, p.phase_rad);
   else if (p.type == "figure8")
     impl->base = std::make_shared<Figure8Path>(c, p.figure8.amplitude_x_m, p.figure8.amplitude_y_m, p.figure8.period_s,
-                                               p.altitude_m);
+                                               p.altitude_m, p.phase_rad);
   else if (p.type == "waypoints") impl->base = make_waypoint_path(p, impl->yaw_mode);
   else throw std::invalid_argument("type=" + p.type + ": unknown (hover | step | circle | helix | figure8 | waypoints)");
 

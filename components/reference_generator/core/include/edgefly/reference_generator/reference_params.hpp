@@ -16,6 +16,7 @@ struct Params {
   std::string type = "circle";                  // hover | step | circle | helix | figure8 | waypoints
   std::vector<double> centre_xy_m{0.0, 0.0};    // [m] world centre of hover/step/circle/helix/figure8
   double altitude_m = 2.0;                      // [m] world z of hover/step/circle/figure8
+  double phase_rad = 0.0;                       // [rad] angle at t = 0 of circle/helix/figure8 (fleets)
 
   struct Circle {
     double radius_m = 2.0;
