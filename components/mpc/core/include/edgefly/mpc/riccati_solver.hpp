@@ -4,6 +4,9 @@
 // inputs; then an Armijo line search on the l1 merit  J + nu * sum |defects|  takes the step.
 // The QP state is augmented with the previous input (z_k = [x_k; u_{k-1}]) so the input-rate term of
 // Eq. 2 stays stage-wise. All storage is sized at construction: solve() never allocates.
+// Converged when a step and the defects are below tolerance, or, after a full step of a settled QP
+// with the defects below tolerance, when the KKT residual at the new iterate (kkt_residual) is below
+// tolerance * min(2 q_u): that skips the iteration that would only confirm convergence.
 #pragma once
 
 #include <edgefly/mpc/solver.hpp>
