@@ -50,6 +50,8 @@ dds:
       </participant>
     </profiles>
 
+# Deployed only when security.enabled is false or security.discovery is "server" (see there): with
+# the defaults (security on, simple discovery) no discovery server runs and these keys are unused.
 discovery:
   # -- The redundant discovery servers (the ROS master's role). Server i gets `-i i` and is the i-th
   # entry of ROS_DISCOVERY_SERVER. Two are required: Fast DDS 2.9 loses new matches when a lone
@@ -199,7 +201,19 @@ security:
   existingSecret: edgefly-dds-security
   # -- Where the Secret is mounted; passed as --set dds.security_dir=PATH.
   mountPath: /etc/edgefly/security
-  # -- Identity (file prefix in the Secret) of the discovery servers.
+  # -- How participants discover each other while security is on (with security.enabled false the
+  # discovery servers are always used and this key is ignored):
+  #   simple (default): SPDP multicast. Every participant gets `--set dds.discovery=simple` and no
+  #     ROS_DISCOVERY_SERVER; the discovery servers and discovery-security.xml are not deployed.
+  #     Multicast (239.255.0.1, UDP 7400 + 250 x domainId) must pass between the nodes and the
+  #     robot; otherwise add initial peers to dds.profilesXml (docs/deploy-kubernetes.md).
+  #   server: secure Fast DDS discovery servers, as with security off. DOES NOT WORK WITH FAST DDS
+  #     2.9.1 (measured, docs/security.md "Discovery"): server and clients abort with
+  #     `SecurityManager.cpp:2272 encode_rtps_message: Assertion 'receiving_list.size() > 0'` as
+  #     soon as a client connects (rtps_protection_kind ENCRYPT); with NONE no data arrives. Only
+  #     for an image whose Fast DDS has that fixed.
+  discovery: simple
+  # -- Identity (file prefix in the Secret) of the discovery servers (only with discovery: server).
   discoveryRole: discovery
   # -- When installing onto a cluster, fail if the Secret does not exist (helm template cannot check).
   verifySecret: true

@@ -49,6 +49,16 @@ app.kubernetes.io/part-of: edgefly
 {{- printf "%s:%s" $root.Values.image.repository $tag }}
 {{- end }}
 
+{{/*
+Whether the Fast DDS discovery servers are deployed and used: "true" or "". Always with security
+off; with security on only for security.discovery=server. security.discovery=simple (the default)
+uses SPDP multicast instead, because a secure discovery server aborts with Fast DDS 2.9.1
+(docs/security.md, "Discovery").
+*/}}
+{{- define "edgefly.discoveryServersOn" -}}
+{{- if or (not .Values.security.enabled) (eq .Values.security.discovery "server") }}true{{ end }}
+{{- end }}
+
 {{- define "edgefly.discoveryName" -}}
 {{- printf "%s-discovery-%d" (include "edgefly.fullname" .root) (int .id) }}
 {{- end }}
@@ -96,21 +106,29 @@ imagePullSecrets:
 {{- end }}
 {{- end }}
 
-{{/* Environment of every DDS participant container (not the discovery servers). */}}
+{{/* Environment of every DDS participant container (not the discovery servers). Without the
+servers there is no ROS_DISCOVERY_SERVER: the components would otherwise pick it up. */}}
 {{- define "edgefly.participantEnv" -}}
+{{- if include "edgefly.discoveryServersOn" . -}}
 - name: ROS_DISCOVERY_SERVER
   value: {{ include "edgefly.discoveryServers" . | quote }}
+{{ end -}}
 - name: FASTRTPS_DEFAULT_PROFILES_FILE
   value: /etc/edgefly/dds/profiles.xml
 {{- end }}
 
-{{/* Common arguments of every component: domain, security (when on). */}}
+{{/* Common arguments of every component: domain, security (when on), simple discovery (when
+security is on without discovery servers). */}}
 {{- define "edgefly.componentArgs" -}}
 - --domain-id
 - {{ .Values.dds.domainId | quote }}
 {{- if .Values.security.enabled }}
 - --set
 - {{ printf "dds.security_dir=%s" .Values.security.mountPath | quote }}
+{{- end }}
+{{- if not (include "edgefly.discoveryServersOn" .) }}
+- --set
+- dds.discovery=simple
 {{- end }}
 {{- end }}
 

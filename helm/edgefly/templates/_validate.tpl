@@ -44,7 +44,10 @@ and the fix. Included once, from configmap.yaml (always rendered).
 {{- /* Under hostNetwork every port is a port on the node: two users of one port cannot share a node. */}}
 {{- if $v.hostNetwork }}
 {{- $seen := dict }}
-{{- range $i, $s := $v.discovery.servers }}
+{{- /* The servers' ports count only where the servers are deployed (not with secure simple discovery). */}}
+{{- $servers := list }}
+{{- if include "edgefly.discoveryServersOn" . }}{{ $servers = $v.discovery.servers }}{{ end }}
+{{- range $i, $s := $servers }}
 {{- $key := toString (int $s.port) }}
 {{- if hasKey $seen $key }}{{ fail (printf "port %s is used by both %s and discovery.servers[%d].port (hostNetwork: every port must be unique in the release)" $key (get $seen $key) $i) }}{{ end }}
 {{- $_ := set $seen $key (printf "discovery.servers[%d].port" $i) }}

@@ -10,7 +10,7 @@ metadata:
 data:
   profiles.xml: |
     {{- .Values.dds.profilesXml | nindent 4 }}
-  {{- if .Values.security.enabled }}
+  {{- if and .Values.security.enabled (include "edgefly.discoveryServersOn" .) }}
   discovery-security.xml: |
     {{- include "edgefly.discoverySecurityXml" . | nindent 4 }}
   {{- end }}

@@ -2,7 +2,10 @@
 The master role: Fast DDS discovery servers, one Deployment + one Service each (ids 0..n-1).
 Separate Deployments, not one with replicas: each server has its own id (GUID prefix), port and
 address, and its own Recreate strategy - two pods with one id must never run at once.
+Not rendered with security on and security.discovery=simple (the default): participants then use
+simple discovery (edgefly.discoveryServersOn).
 */ -}}
+{{- if include "edgefly.discoveryServersOn" . }}
 {{- $root := . }}
 {{- $fullname := include "edgefly.fullname" . }}
 {{- range $id, $server := .Values.discovery.servers }}
@@ -168,4 +171,5 @@ spec:
       {{- with $root.Values.discovery.service.nodePorts }}
       nodePort: {{ index . $id }}
       {{- end }}
+{{- end }}
 {{- end }}

@@ -1,10 +1,15 @@
 #!/usr/bin/env python3
 """system.helm.render: renders the edgefly chart for each scenario and asserts on the objects -
 placement, probes, QoS, discovery addresses, one MPC per vehicle, hot standby, security, labels,
-checksum annotations. Prints every check; exits 1 if any failed. Needs helm and PyYAML."""
+checksum annotations, and the discovery mode: with security on and security.discovery=simple (the
+default) no discovery server and simple discovery in every participant; with server, or with
+security off, the discovery servers. Every security-on scenario is rendered both ways. Prints every
+check; exits 1 if any failed. Needs helm and PyYAML."""
 import os
+import shutil
 import subprocess
 import sys
+import tempfile
 
 import yaml
 
@@ -27,13 +32,31 @@ def check(cond, what):
     return cond
 
 
-def render(*args):
+def helm_template(*args):
     cmd = ["helm", "template", RELEASE, CHART, "--namespace", NAMESPACE] + list(args)
-    out = subprocess.run(cmd, capture_output=True, text=True, timeout=60)
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=60)
+
+
+def render(*args):
+    out = helm_template(*args)
     if out.returncode != 0:
         print("FAIL rendering %s:\n%s" % (" ".join(args), out.stderr))
         sys.exit(1)
     return [d for d in yaml.safe_load_all(out.stdout) if d]
+
+
+def discovery_mode(v):
+    """"simple" (security on, no servers), "server" (security on, secure servers) or "off"."""
+    sec = v["security"]
+    return sec.get("discovery") if sec["enabled"] else "off"
+
+
+def simple_discovery_arg(c):
+    """Whether a container is started with `--set dds.discovery=simple` (the test pod: in its script)."""
+    cmd = c.get("command", [])
+    if cmd[:2] == ["sh", "-c"]:
+        return "--set dds.discovery=simple" in cmd[-1]
+    return any(a == "--set" and b == "dds.discovery=simple" for a, b in zip(cmd, cmd[1:]))
 
 
 def values(*files):
@@ -89,6 +112,10 @@ def check_scenario(name, files):
     servers = v["discovery"]["servers"]
     host_net = v["hostNetwork"]
     sec = v["security"]
+    mode = discovery_mode(v)
+    check(sec.get("discovery") in ("simple", "server"), "%s: security.discovery is simple or server (got %s)" % (name, sec.get("discovery")))
+    servers_on = mode != "simple"
+    modes_seen.setdefault(mode, []).append(name)
     vehicles = v["vehicles"]
     replicas = v["mpc"]["replicas"]
     if v["discovery"]["hostAddresses"]:
@@ -136,8 +163,14 @@ def check_scenario(name, files):
                 check(("hostPort" in p) == host_net, "%s %s/%s: hostPort only with hostNetwork" % (name, n, c["name"]))
 
     # --- discovery servers: ids 0..n-1, ports, control-plane placement, Recreate, spread, Services.
+    # None at all with secure simple discovery (Fast DDS 2.9.1's secure server aborts).
     disc = sorted(kind(objs, "Deployment", "discovery"), key=lambda o: o["metadata"]["name"])
-    check(len(disc) == len(servers) >= 2, "%s: %d discovery Deployments (want %d >= 2)" % (name, len(disc), len(servers)))
+    if servers_on:
+        check(len(disc) == len(servers) >= 2, "%s (%s): %d discovery Deployments (want %d >= 2)" % (name, mode, len(disc), len(servers)))
+    else:
+        check(not [o for o in objs if o["metadata"]["labels"].get("app.kubernetes.io/component") == "discovery"],
+              "%s (simple): no discovery server objects at all (got %s)" % (
+                  name, [o["kind"] + "/" + o["metadata"]["name"] for o in kind(objs, "Deployment", "discovery") + kind(objs, "Service", "discovery")]))
     for i, o in enumerate(disc):
         spec = pod_spec(o)
         cmd = spec["containers"][0]["command"]
@@ -157,7 +190,7 @@ def check_scenario(name, files):
             check(probe in c, "%s discovery-%d: %s" % (name, i, probe))
         check(spec["terminationGracePeriodSeconds"] <= 10, "%s discovery-%d: short grace period" % (name, i))
     svcs = sorted(kind(objs, "Service", "discovery"), key=lambda o: o["metadata"]["name"])
-    check(len(svcs) == len(servers), "%s: one Service per discovery server" % name)
+    check(len(svcs) == (len(servers) if servers_on else 0), "%s (%s): one Service per deployed discovery server" % (name, mode))
     for i, s in enumerate(svcs):
         p = s["spec"]["ports"][0]
         check(p["port"] == servers[i]["port"] and p["targetPort"] == servers[i]["port"] and p["protocol"] == "UDP",
@@ -235,13 +268,28 @@ def check_scenario(name, files):
             check(ids == ["mpc-a"] and not strengths, "%s %s: single controller mpc-a, no strength override" % (name, veh))
     check(len(ports_seen) == len(mpcs), "%s: every MPC has its own metrics port" % name)
 
-    # --- both discovery servers in every participant's environment (MPC, simulation, test).
+    # --- every participant (MPC, simulation, test): both discovery servers in its environment, or,
+    # with secure simple discovery, no ROS_DISCOVERY_SERVER and `--set dds.discovery=simple`.
     participants = [(o, c) for o in pods if o["metadata"]["labels"].get("app.kubernetes.io/component") != "discovery"
                     for c in pod_spec(o)["containers"]]
-    check(len(participants) >= len(mpcs), "%s: participants found" % name)
+    sims_n = len(kind(objs, "Deployment", "simulation"))
+    tests_n = len(kind(objs, "Pod", "test"))
+    check(len(participants) == len(mpcs) + 3 * sims_n + tests_n >= 1,
+          "%s: %d participant containers (want %d MPC + 3 x %d simulation + %d test)" % (
+              name, len(participants), len(mpcs), sims_n, tests_n))
     for o, c in participants:
-        check(env_of(c).get("ROS_DISCOVERY_SERVER") == want_ds,
-              "%s %s/%s: ROS_DISCOVERY_SERVER=%s (got %s)" % (name, o["metadata"]["name"], c["name"], want_ds, env_of(c).get("ROS_DISCOVERY_SERVER")))
+        who = "%s %s/%s" % (name, o["metadata"]["name"], c["name"])
+        env = env_of(c)
+        if servers_on:
+            check(env.get("ROS_DISCOVERY_SERVER") == want_ds,
+                  "%s: ROS_DISCOVERY_SERVER=%s (got %s)" % (who, want_ds, env.get("ROS_DISCOVERY_SERVER")))
+            check(not simple_discovery_arg(c), "%s (%s): no dds.discovery=simple while the servers are used" % (who, mode))
+        else:
+            check("ROS_DISCOVERY_SERVER" not in env, "%s (simple): no ROS_DISCOVERY_SERVER (got %s)" % (who, env.get("ROS_DISCOVERY_SERVER")))
+            check(simple_discovery_arg(c), "%s (simple): started with --set dds.discovery=simple" % who)
+        if c.get("command", [])[:2] == ["sh", "-c"]:
+            check("ROS_DISCOVERY_SERVER" in env or "ROS_DISCOVERY_SERVER" not in c["command"][-1],
+                  "%s: script uses $ROS_DISCOVERY_SERVER only when it is set (set -u)" % who)
 
     # --- PDB per vehicle covering its MPC pods; optional PriorityClass.
     pdbs = kind(objs, "PodDisruptionBudget")
@@ -261,9 +309,14 @@ def check_scenario(name, files):
     dds = cms.get(RELEASE + "-dds", {}).get("data", {})
     check("UDPv4" in dds.get("profiles.xml", "") and "<useBuiltinTransports>false" in dds.get("profiles.xml", ""),
           "%s: DDS profile is UDPv4-only" % name)
-    if sec["enabled"]:
+    if mode == "server":
         check("<discoveryProtocol>SERVER</discoveryProtocol>" in dds.get("discovery-security.xml", ""),
               "%s: discovery security profile keeps the SERVER protocol" % name)
+        for i, o in enumerate(disc):
+            check("checksum/discovery-security" in o["spec"]["template"]["metadata"]["annotations"],
+                  "%s discovery-%d: checksum of its security profile" % (name, i))
+    else:
+        check("discovery-security.xml" not in dds, "%s (%s): no discovery-security.xml" % (name, mode))
     check(yaml.safe_load(cms.get(RELEASE + "-config", {}).get("data", {}).get("mpc.yaml", "x: [")) == v["mpc"]["config"],
           "%s: mpc.yaml holds mpc.config" % name)
 
@@ -297,10 +350,12 @@ def annotations(objs, component):
 def check_checksums():
     print("== checksum annotations")
     sim = os.path.join(CHART, "ci", "simulation-values.yaml")
-    base = render("-f", sim)
-    changed_mpc = render("-f", sim, "--set", "mpc.config.log_level=debug")
-    changed_dds = render("-f", sim, "--set-string", "dds.profilesXml=<profiles xmlns=\"fastRTPS_Profiles\"/>")
-    changed_sim = render("-f", sim, "--set", "simulation.referenceGenerator.config.log_level=debug")
+    # With the discovery servers deployed (security.discovery=server), so that they can be checked too.
+    srv = ["--set", "security.discovery=server"]
+    base = render("-f", sim, *srv)
+    changed_mpc = render("-f", sim, *srv, "--set", "mpc.config.log_level=debug")
+    changed_dds = render("-f", sim, *srv, "--set-string", "dds.profilesXml=<profiles xmlns=\"fastRTPS_Profiles\"/>")
+    changed_sim = render("-f", sim, *srv, "--set", "simulation.referenceGenerator.config.log_level=debug")
     a0, a1, a2, a3 = (annotations(x, "mpc") for x in (base, changed_mpc, changed_dds, changed_sim))
     for n in a0:
         check(a0[n]["checksum/config"] != a1[n]["checksum/config"], "mpc.config change rolls %s (checksum/config)" % n)
@@ -313,7 +368,38 @@ def check_checksums():
     d0, d1, d2 = (annotations(x, "discovery") for x in (base, changed_mpc, changed_dds))
     check(bool(d0) and d0 == d1 == d2, "MPC/DDS-profile changes never restart the discovery servers (Fast DDS 2.9 bug)")
     # The rendered objects are deterministic: two renders give the same checksums.
-    check(annotations(render("-f", sim), "mpc") == a0, "renders are deterministic")
+    check(annotations(render("-f", sim, *srv), "mpc") == a0, "renders are deterministic")
+
+
+def check_discovery_modes(tmp):
+    print("== discovery modes")
+    v = values()
+    check(v["security"]["enabled"] is True and v["security"]["discovery"] == "simple",
+          "values.yaml: security on with security.discovery=simple by default (got %s/%s)" % (
+              v["security"]["enabled"], v["security"].get("discovery")))
+    check("chart-values" in modes_seen.get("simple", []),
+          "the chart's own values render in simple mode (modes: %s)" % modes_seen)
+    for mode in ("simple", "server", "off"):
+        check(bool(modes_seen.get(mode)), "scenarios rendered with discovery mode %s: %s" % (mode, modes_seen.get(mode)))
+    # A discovery port equal to the MPC's metrics port clashes only where the servers are deployed.
+    clash_file = os.path.join(tmp, "discovery-port-9103.yaml")
+    with open(clash_file, "w") as fh:
+        fh.write("discovery:\n  servers:\n    - port: 9103\n    - port: 11812\n")
+    clash = ["-f", clash_file]
+    out = helm_template(*clash)
+    check(out.returncode == 0, "simple: discovery port 9103 = MPC port accepted (servers not deployed)%s" % (
+        "" if out.returncode == 0 else ": " + out.stderr.strip()[:200]))
+    for extra in (["--set", "security.discovery=server"], ["--set", "security.enabled=false"]):
+        out = helm_template(*(clash + extra))
+        check(out.returncode != 0 and "port 9103 is used by both discovery.servers[0].port" in out.stderr,
+              "%s: discovery port 9103 = MPC port rejected" % " ".join(extra[1:]))
+    # With security off the key changes nothing: simple and server render the same objects.
+    off = ["--set", "security.enabled=false", "-f", os.path.join(CHART, "ci", "simulation-values.yaml")]
+    a, b = (helm_template(*(off + ["--set", "security.discovery=" + m])).stdout for m in ("simple", "server"))
+    check(a and a == b, "security off: security.discovery=simple and =server render identically")
+
+
+modes_seen = {}
 
 
 def main():
@@ -322,11 +408,28 @@ def main():
     for f in sorted(os.listdir(ci)):
         if f.endswith("-values.yaml"):
             scenarios.append((f[:-len("-values.yaml")], [os.path.join(ci, f)]))
+    tmp = tempfile.mkdtemp(prefix="edgefly-render-checks.")
+    try:
+        return run(scenarios, tmp)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def run(scenarios, tmp):
+    # Every scenario in secure simple mode also with secure discovery servers, so both paths keep
+    # their placement, address, NodePort, hostAddresses and security-profile checks.
+    server = os.path.join(tmp, "discovery-server.yaml")
+    with open(server, "w") as fh:
+        fh.write("security:\n  discovery: server\n")
+    for name, files in list(scenarios):
+        if discovery_mode(values(*files)) == "simple":
+            scenarios.append((name + "+server", files + [server]))
     for name, files in scenarios:
         before = len(failed)
         check_scenario(name, files)
         print("   %s: %s" % (name, "ok" if len(failed) == before else "%d failed" % (len(failed) - before)))
     check_checksums()
+    check_discovery_modes(tmp)
     print("render: %d checks passed, %d failed" % (passed, len(failed)))
     return 1 if failed else 0
 

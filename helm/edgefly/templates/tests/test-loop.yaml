@@ -1,11 +1,13 @@
 {{- /*
 `helm test`: per vehicle, record every topic for tests.durationSeconds and require that the relay
 ended in tests.expectFinalState having accepted MPC commands - i.e. the loop robot -> edge -> robot
-closes through the discovery servers. Passive (it only listens), so it is safe with a real robot.
+closes through the discovery servers (or, with secure simple discovery, over multicast discovery).
+Passive (it only listens), so it is safe with a real robot.
 */ -}}
 {{- if .Values.tests.enabled }}
 {{- $root := . }}
 {{- $fullname := include "edgefly.fullname" . }}
+{{- $servers := include "edgefly.discoveryServersOn" . }}
 {{- range $vehicle, $veh := .Values.vehicles }}
 ---
 apiVersion: v1
@@ -34,9 +36,9 @@ spec:
         - |
           set -u
           out=/work/run
-          echo "test-loop: recording {{ $vehicle }} for {{ $root.Values.tests.durationSeconds }} s via $ROS_DISCOVERY_SERVER"
+          echo "test-loop: recording {{ $vehicle }} for {{ $root.Values.tests.durationSeconds }} s via {{ if $servers }}$ROS_DISCOVERY_SERVER{{ else }}simple discovery (multicast){{ end }}"
           edgefly-recorder --namespace {{ $vehicle }} --duration {{ $root.Values.tests.durationSeconds }} --metrics-port 0 \
-            --domain-id {{ $root.Values.dds.domainId }} --set output_dir=$out{{ if $root.Values.security.enabled }} --set dds.security_dir={{ $root.Values.security.mountPath }}{{ end }} || { echo "test-loop: FAIL recorder exited $?"; exit 1; }
+            --domain-id {{ $root.Values.dds.domainId }} --set output_dir=$out{{ if $root.Values.security.enabled }} --set dds.security_dir={{ $root.Values.security.mountPath }}{{ end }}{{ if not $servers }} --set dds.discovery=simple{{ end }} || { echo "test-loop: FAIL recorder exited $?"; exit 1; }
           s=$(find $out -name summary.json | head -n 1)
           [ -n "$s" ] || { echo "test-loop: FAIL no summary.json under $out"; exit 1; }
           cat "$s"; echo
