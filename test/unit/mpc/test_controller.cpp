@@ -2,6 +2,7 @@
 #include "mpc_test_support.hpp"
 
 #include <edgefly/mpc/controller.hpp>
+#include <edgefly/mpc/riccati_solver.hpp>
 #include <edgefly/mpc/solve_once.hpp>
 
 #include <gtest/gtest.h>
@@ -72,6 +73,32 @@ TEST_P(MpcClosedLoop, CircleIsTrackedAgainstTheModel) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Mpc, MpcClosedLoop, ::testing::Values("riccati", "ceres"));
+
+// In steady tracking the riccati solver mostly stops after one iteration, on a small KKT residual,
+// without a confirming iteration. Every plan of such a closed loop must still be the optimum of its
+// problem: first input within 1e-5 of the same problem solved from scratch to 1e-12.
+TEST(MpcController, OneIterationExitsStillGiveTheOptimalPlan) {
+  Params p;
+  Plant plant(p);
+  plant.x = test::hover_state(test::circle(0.0).p_W);
+  plant.x.segment<3>(kVx) = test::circle(0.0).v_W;
+  Controller c(p);
+  RiccatiSolver exact(p);
+  exact.set_limits(200, 1e-12);
+  int one_iteration = 0;
+  const int steps = 300;
+  for (int i = 0; i < steps; ++i) {
+    const auto ref = test::preview(test::circle, plant.t_ns, p.dt_s, p.reference_preview_s);
+    const Result& r = c.step(plant.odometry(), ref, plant.t_ns, 0.0);
+    ASSERT_EQ(r.status, Status::kOk) << "step " << i;
+    one_iteration += r.iterations == 1;
+    exact.reset();
+    ASSERT_TRUE(exact.solve(c.problem()).converged) << "step " << i;
+    EXPECT_LT((c.solver().inputs()[0] - exact.inputs()[0]).cwiseAbs().maxCoeff(), 1e-5) << "step " << i;
+    plant.apply(r.plan[0], p.dt_s);
+  }
+  EXPECT_GT(one_iteration, steps / 2) << "the one-iteration exit was rarely taken: this test would check little";
+}
 
 TEST(MpcController, FeedforwardReferencesFollowTheReferenceAcceleration) {
   Params p;

@@ -232,5 +232,24 @@ TEST(MpcModel, StructuredJacobianProductsEqualDenseOnes) {
   }
 }
 
+TEST(MpcModel, StructuredInputJacobianProductsEqualDenseOnes) {
+  Random rnd;
+  for (int trial = 0; trial < 20; ++trial) {
+    const Model m = random_model(rnd);
+    InputMat B;
+    m.step_jacobians(rnd.state(), rnd.input(), 0.01, nullptr, nullptr, &B);
+    ASSERT_GT(B.cwiseAbs().maxCoeff(), 0.0);
+    const StateMat P = StateMat::Random();
+    const Eigen::Matrix<double, kNu, kNx> R = Eigen::Matrix<double, kNu, kNx>::Random();
+    const Eigen::Matrix<double, kNx, kNu> M = Eigen::Matrix<double, kNx, kNu>::Random();
+    const InputVec du = InputVec::Random();
+    EXPECT_LT((times_B<kNx>(P, B) - P * B).cwiseAbs().maxCoeff(), 1e-14);
+    EXPECT_LT((times_B<kNu>(R, B) - R * B).cwiseAbs().maxCoeff(), 1e-14);
+    EXPECT_LT((B_transpose_times<kNx>(B, P) - B.transpose() * P).cwiseAbs().maxCoeff(), 1e-14);
+    EXPECT_LT((B_transpose_times<kNu>(B, M) - B.transpose() * M).cwiseAbs().maxCoeff(), 1e-14);
+    EXPECT_LT((B_times(B, du) - B * du).cwiseAbs().maxCoeff(), 1e-14);
+  }
+}
+
 }  // namespace
 }  // namespace edgefly::mpc

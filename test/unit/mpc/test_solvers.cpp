@@ -160,6 +160,12 @@ TEST(MpcRiccati, ShiftedWarmStartConvergesInFewIterations) {
   const SolveStats next = s.solve(d);
   EXPECT_TRUE(next.converged);
   EXPECT_LE(next.iterations, 3);
+  // A warm-started solve may stop on a small KKT residual without a confirming iteration: its plan
+  // must still be the optimum (first input within 1e-5 of a solve converged to 1e-12).
+  RiccatiSolver exact(p);
+  exact.set_limits(200, 1e-12);
+  ASSERT_TRUE(exact.solve(d).converged);
+  EXPECT_LT(max_first_input_diff(s, exact), 1e-5);
 }
 
 }  // namespace

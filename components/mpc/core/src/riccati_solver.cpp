@@ -16,38 +16,6 @@ constexpr double kNuMargin = 1.2;   // l1 penalty nu above the largest QP multip
 
 std::size_t idx(int k) { return static_cast<std::size_t>(k); }
 
-// Products with the input Jacobian B that use its structure (see Model::step_jacobians): the thrust
-// column is nonzero only in the velocity rows, the roll / pitch reference columns only in the roll /
-// pitch rows. 5 nonzeros of 24.
-
-/// P * B for P (Rows x 8).
-template <int Rows>
-Eigen::Matrix<double, Rows, kNu> times_B(const Eigen::Matrix<double, Rows, kNx>& P, const InputMat& B) {
-  Eigen::Matrix<double, Rows, kNu> out;
-  out.col(kThrust) = B(kVx, kThrust) * P.col(kVx) + B(kVy, kThrust) * P.col(kVy) + B(kVz, kThrust) * P.col(kVz);
-  out.col(kRollRef) = B(kRoll, kRollRef) * P.col(kRoll);
-  out.col(kPitchRef) = B(kPitch, kPitchRef) * P.col(kPitch);
-  return out;
-}
-
-/// B' * M for M (8 x Cols).
-template <int Cols>
-Eigen::Matrix<double, kNu, Cols> B_transpose_times(const InputMat& B, const Eigen::Matrix<double, kNx, Cols>& M) {
-  Eigen::Matrix<double, kNu, Cols> out;
-  out.row(kThrust) = B(kVx, kThrust) * M.row(kVx) + B(kVy, kThrust) * M.row(kVy) + B(kVz, kThrust) * M.row(kVz);
-  out.row(kRollRef) = B(kRoll, kRollRef) * M.row(kRoll);
-  out.row(kPitchRef) = B(kPitch, kPitchRef) * M.row(kPitch);
-  return out;
-}
-
-/// B * du.
-StateVec B_times(const InputMat& B, const InputVec& du) {
-  StateVec out = StateVec::Zero();
-  out.segment<3>(kVx) = B.block<3, 1>(kVx, kThrust) * du[kThrust];
-  out[kRoll] = B(kRoll, kRollRef) * du[kRollRef];
-  out[kPitch] = B(kPitch, kPitchRef) * du[kPitchRef];
-  return out;
-}
 
 /// A * dx (A's nonzeros: see times_A in model.hpp).
 StateVec A_times(const StateMat& A, const StateVec& dx) {
