@@ -16,11 +16,11 @@ target_link_libraries(edgefly_fleet_core PUBLIC edgefly::types edgefly::params T
 install(TARGETS edgefly_fleet_core ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
 # The executables reuse the other components' cores: only when those are part of this build.
-if(TARGET edgefly::common AND TARGET edgefly::mpc_core AND TARGET edgefly::relay_core AND
+if(TARGET edgefly::common AND TARGET edgefly::mpc_convert AND TARGET edgefly::relay_core AND
    TARGET edgefly::reference_core AND TARGET edgefly::vehicle_core AND TARGET edgefly::recorder_core)
   add_executable(edgefly-mpc-fleet src/mpc_fleet_main.cpp src/mpc_fleet.cpp)
   target_link_libraries(edgefly-mpc-fleet PRIVATE edgefly::fleet_core edgefly::common edgefly::mpc_core
-    edgefly::recorder_core nlohmann_json::nlohmann_json edgefly_warnings)
+    edgefly::mpc_convert edgefly::recorder_core nlohmann_json::nlohmann_json edgefly_warnings)
 
   add_executable(edgefly-fleet-sim src/fleet_sim_main.cpp src/fleet_sim.cpp)
   target_link_libraries(edgefly-fleet-sim PRIVATE edgefly::fleet_core edgefly::common edgefly::vehicle_core

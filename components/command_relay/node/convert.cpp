@@ -28,4 +28,17 @@ MpcCommand from_msg(const edgefly::msg::MpcCommand& m) {
   return c;
 }
 
+void to_msg(const LoopTimingSample& t, TimeNs now_ns, edgefly::msg::LoopTiming& m) {
+  m.header().stamp(convert::to_msg_time(now_ns));
+  m.controller_id(t.controller_id);
+  m.seq(t.seq);
+  m.t_ttre_ms(t.t_ttre_ms);
+  m.t_exec_ms(t.t_exec_ms);
+  m.t_tter_ms(t.t_tter_ms);
+  m.rtt_ms(t.rtt_ms);
+  m.solve_ms(t.solve_ms);
+  m.clock_offset_ms(t.clock_offset_ms);
+  m.offset_exact(t.offset_exact);
+}
+
 }  // namespace edgefly::relay

@@ -133,16 +133,7 @@ void run(app::Context& ctx, const Config& config) {
         if (r.timing) {
           const auto& t = *r.timing;
           m_rtt.observe(t.rtt_ms);
-          timing_msg.header().stamp(convert::to_msg_time(now));
-          timing_msg.controller_id(t.controller_id);
-          timing_msg.seq(t.seq);
-          timing_msg.t_ttre_ms(t.t_ttre_ms);
-          timing_msg.t_exec_ms(t.t_exec_ms);
-          timing_msg.t_tter_ms(t.t_tter_ms);
-          timing_msg.rtt_ms(t.rtt_ms);
-          timing_msg.solve_ms(t.solve_ms);
-          timing_msg.clock_offset_ms(t.clock_offset_ms);
-          timing_msg.offset_exact(t.offset_exact);
+          to_msg(t, now, timing_msg);
           timing_writer.write(timing_msg);
         }
       },

@@ -299,18 +299,8 @@ struct FleetSim::Impl {
       s.tter.add(t.t_tter_ms);
       s.solve.add(t.solve_ms);
     }
-    auto& tm = s.timing_msg;
-    tm.header().stamp(convert::to_msg_time(now));
-    tm.controller_id(t.controller_id);
-    tm.seq(t.seq);
-    tm.t_ttre_ms(t.t_ttre_ms);
-    tm.t_exec_ms(t.t_exec_ms);
-    tm.t_tter_ms(t.t_tter_ms);
-    tm.rtt_ms(t.rtt_ms);
-    tm.solve_ms(t.solve_ms);
-    tm.clock_offset_ms(t.clock_offset_ms);
-    tm.offset_exact(t.offset_exact);
-    s.timing_writer->write(tm);  // the MPC's delay compensation feeds on it
+    relay::to_msg(t, now, s.timing_msg);
+    s.timing_writer->write(s.timing_msg);  // the MPC's delay compensation feeds on it
   }
 
   /// One control period of one vehicle: relay output -> vehicle physics -> odometry, reference.

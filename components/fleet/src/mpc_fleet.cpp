@@ -3,6 +3,7 @@
 
 #include "edgefly/common/clock.hpp"
 #include "edgefly/common/convert.hpp"
+#include "edgefly/mpc/convert.hpp"
 #include "edgefly/fleet/ready_queue.hpp"
 #include "edgefly/fleet/rtt_filter.hpp"
 #include "edgefly/recorder/stats.hpp"
@@ -278,7 +279,7 @@ struct MpcFleet::Impl {
         s.m_safe->inc();
         warn(s.where.ns + ": solver: safe plan published (" + res.safe_plan_reason + ")");
       }
-      const TimeNs send = publish(s, res, x.stamp_ns, receive, solve_start, solve_end);
+      const TimeNs send = publish(s, res, mpc::SolveStamps{x.stamp_ns, receive, solve_start, solve_end});
       const double exec_ms = ns_to_s(send - receive) * 1e3;
       s.m_exec_ms->observe(exec_ms);
       if (ns_to_s(s.last_solve_mono_ns - s.first_solve_mono_ns) >= config.stats_warmup_s) {
@@ -292,52 +293,19 @@ struct MpcFleet::Impl {
     schedule_locked(s);  // odometry that arrived during the solve
   }
 
-  TimeNs publish(Slot& s, const mpc::Result& r, TimeNs odom_stamp, TimeNs receive, TimeNs solve_start, TimeNs solve_end) {
-    auto& m = s.cmd_msg;
-    m.seq(++s.seq);
-    m.odom_stamp(convert::to_msg_time(odom_stamp));
-    m.odom_receive_stamp(convert::to_msg_time(receive));
-    m.solve_start_stamp(convert::to_msg_time(solve_start));
-    m.solve_end_stamp(convert::to_msg_time(solve_end));
-    m.plan_start_stamp(convert::to_msg_time(r.plan_start_ns));
-    m.dt_s(r.dt_s);
-    m.delay_compensation_s(r.delay_compensation_s);
-    auto& plan = m.plan();
-    plan.resize(r.plan.size());
-    for (std::size_t k = 0; k < r.plan.size(); ++k) {
-      plan[k].thrust_mps2(r.plan[k].thrust_mps2);
-      plan[k].roll_rad(r.plan[k].roll_rad);
-      plan[k].pitch_rad(r.plan[k].pitch_rad);
-      plan[k].yaw_rate_rad_s(r.plan[k].yaw_rate_rad_s);
-    }
-    m.status(static_cast<std::uint8_t>(r.status));
-    m.iterations(static_cast<std::uint16_t>(r.iterations));
-    m.cost(r.cost);
+  TimeNs publish(Slot& s, const mpc::Result& r, const mpc::SolveStamps& stamps) {
+    mpc::fill_command(r, ++s.seq, stamps, s.cmd_msg);
     const TimeNs send = now_wall_ns();
-    m.send_stamp(convert::to_msg_time(send));
-    m.header().stamp(m.send_stamp());
-    s.cmd_writer->write(m);
+    mpc::set_send_stamp(send, s.cmd_msg);
+    s.cmd_writer->write(s.cmd_msg);
     if (s.diag_writer) {
-      auto& d = s.diag_msg;
-      d.header().stamp(convert::to_msg_time(send));
-      d.seq(s.seq);
-      d.status(static_cast<std::uint8_t>(r.status));
-      d.iterations(static_cast<std::uint16_t>(r.iterations));
-      d.cost(r.cost);
-      d.solve_time_us(r.solve_time_us);
-      d.max_defect(r.max_defect);
-      d.delay_compensation_s(r.delay_compensation_s);
-      d.horizon_steps(static_cast<std::uint16_t>(config.mpc.horizon_steps));
-      d.solves(s.solves);
+      mpc::InputRejections rejected;
       {
         std::lock_guard<std::mutex> lock(s.mutex);
-        d.odom_rejected_nonfinite(s.rej_nonfinite);
-        d.odom_rejected_stale(s.rej_stale);
-        d.odom_rejected_order(s.rej_order);
-        d.ref_rejected(s.ref_rejected);
+        rejected = {s.rej_nonfinite, s.rej_stale, s.rej_order, s.ref_rejected};
       }
-      d.solver_failures(s.failures);
-      s.diag_writer->write(d);
+      mpc::fill_diagnostics(r, s.seq, send, config.mpc.horizon_steps, s.solves, s.failures, rejected, s.diag_msg);
+      s.diag_writer->write(s.diag_msg);
     }
     return send;
   }

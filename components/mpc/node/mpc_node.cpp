@@ -4,6 +4,7 @@
 
 #include "edgefly/common/clock.hpp"
 #include "edgefly/common/convert.hpp"
+#include "edgefly/mpc/convert.hpp"
 
 #include <edgefly/msg/LoopTimingPubSubTypes.h>
 #include <edgefly/msg/MpcCommandPubSubTypes.h>
@@ -241,49 +242,17 @@ struct MpcNode::Impl {
     return {true, inputs ? "solving" : "waiting for odometry/reference"};
   }
 
-  void publish(const Result& r, TimeNs odom_stamp, TimeNs receive, TimeNs solve_start, TimeNs solve_end) {
-    cmd_msg.seq(++seq);
-    cmd_msg.odom_stamp(convert::to_msg_time(odom_stamp));
-    cmd_msg.odom_receive_stamp(convert::to_msg_time(receive));
-    cmd_msg.solve_start_stamp(convert::to_msg_time(solve_start));
-    cmd_msg.solve_end_stamp(convert::to_msg_time(solve_end));
-    cmd_msg.plan_start_stamp(convert::to_msg_time(r.plan_start_ns));
-    cmd_msg.dt_s(r.dt_s);
-    cmd_msg.delay_compensation_s(r.delay_compensation_s);
-    auto& plan = cmd_msg.plan();
-    plan.resize(r.plan.size());
-    for (std::size_t k = 0; k < r.plan.size(); ++k) {
-      plan[k].thrust_mps2(r.plan[k].thrust_mps2);
-      plan[k].roll_rad(r.plan[k].roll_rad);
-      plan[k].pitch_rad(r.plan[k].pitch_rad);
-      plan[k].yaw_rate_rad_s(r.plan[k].yaw_rate_rad_s);
-    }
-    cmd_msg.status(static_cast<std::uint8_t>(r.status));
-    cmd_msg.iterations(static_cast<std::uint16_t>(r.iterations));
-    cmd_msg.cost(r.cost);
+  void publish(const Result& r, const SolveStamps& stamps) {
+    fill_command(r, ++seq, stamps, cmd_msg);
     const TimeNs send = now_wall_ns();
-    cmd_msg.send_stamp(convert::to_msg_time(send));
-    cmd_msg.header().stamp(cmd_msg.send_stamp());
+    set_send_stamp(send, cmd_msg);
     cmd_writer->write(cmd_msg);
-
-    diag_msg.header().stamp(convert::to_msg_time(send));
-    diag_msg.seq(seq);
-    diag_msg.status(static_cast<std::uint8_t>(r.status));
-    diag_msg.iterations(static_cast<std::uint16_t>(r.iterations));
-    diag_msg.cost(r.cost);
-    diag_msg.solve_time_us(r.solve_time_us);
-    diag_msg.max_defect(r.max_defect);
-    diag_msg.delay_compensation_s(r.delay_compensation_s);
-    diag_msg.horizon_steps(static_cast<std::uint16_t>(config.mpc.horizon_steps));
-    diag_msg.solves(solves);
+    InputRejections rejected;
     {
       std::lock_guard<std::mutex> lock(mutex);
-      diag_msg.odom_rejected_nonfinite(rej_nonfinite);
-      diag_msg.odom_rejected_stale(rej_stale);
-      diag_msg.odom_rejected_order(rej_order);
-      diag_msg.ref_rejected(ref_rejected);
+      rejected = {rej_nonfinite, rej_stale, rej_order, ref_rejected};
     }
-    diag_msg.solver_failures(failures);
+    fill_diagnostics(r, seq, send, config.mpc.horizon_steps, solves, failures, rejected, diag_msg);
     diag_writer->write(diag_msg);
   }
 
@@ -339,7 +308,7 @@ struct MpcNode::Impl {
         m_safe_plans.inc();
         warn_log.warn(ctx.log(), "solver: safe plan published ({})", res.safe_plan_reason);
       }
-      publish(res, x.stamp_ns, receive, solve_start, solve_end);
+      publish(res, SolveStamps{x.stamp_ns, receive, solve_start, solve_end});
     }
   }
 };
