@@ -73,7 +73,8 @@ struct MpcNode::Impl {
   TimeNs odom_receive_ns = 0;   // edge wall clock at receipt
   bool odom_new = false;
   TimeNs last_odom_stamp_ns = 0;
-  ReferencePreview ref;
+  ReferencePreview ref, ref_in;  // ref_in: the listener's scratch (no allocation per message)
+  ReferencePreview work_ref;     // the solve loop's copy (its storage is reused every cycle)
   bool have_ref = false;
   // The relay's measured RTT for this controller: median of the last kRttWindow samples. A mean
   // (EWMA) follows single spikes of a loaded host or a jittery link, and a plan started that far
@@ -219,8 +220,7 @@ struct MpcNode::Impl {
   }
 
   void on_reference(const trajectory_msgs::msg::MultiDOFJointTrajectory& m) {
-    ReferencePreview pv;
-    const bool ok = convert::from_msg(m, pv);
+    const bool ok = convert::from_msg(m, ref_in);  // listener thread only: scratch reused
     std::lock_guard<std::mutex> lock(mutex);
     if (!ok) {
       ++ref_rejected;
@@ -228,7 +228,7 @@ struct MpcNode::Impl {
       warn_log.warn(ctx.log(), "reference rejected: empty, non-finite or unevenly spaced");
       return;
     }
-    ref = std::move(pv);
+    std::swap(ref, ref_in);
     have_ref = true;
   }
 
@@ -268,7 +268,6 @@ struct MpcNode::Impl {
     bool announced = false;
     while (!ctx.shutdown_requested()) {
       OdometrySample x;
-      ReferencePreview r;
       TimeNs receive = 0;
       double rtt = NAN;
       {
@@ -285,7 +284,7 @@ struct MpcNode::Impl {
         odom_new = false;
         x = odom;
         receive = odom_receive_ns;
-        r = ref;  // copy: the listener may replace it while we solve
+        work_ref = ref;  // copy assignment keeps work_ref's storage: the listener may swap ref while we solve
         rtt = rtt_feedback_s;
       }
       if (!announced) {
@@ -296,7 +295,7 @@ struct MpcNode::Impl {
       if (config.delay_source == "fixed") delay = config.fixed_delay_s;
       else if (config.delay_source == "feedback") delay = rtt;  // NaN until the relay reports: controller uses odom age
       const TimeNs solve_start = now_wall_ns();
-      const Result& res = controller.step(x, r, solve_start, delay);
+      const Result& res = controller.step(x, work_ref, solve_start, delay);
       const TimeNs solve_end = now_wall_ns();
       last_solve_mono_ns = now_mono_ns();
       ++solves;
