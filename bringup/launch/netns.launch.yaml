@@ -9,6 +9,8 @@ vars:
   EDGE_IP: 10.213.7.1
 env:
   ROS_DISCOVERY_SERVER: "${EDGE_IP}:11811"
+  # Every interface inside the namespaces (the veth pair), whatever the caller restricts DDS to.
+  EDGEFLY_DDS_INTERFACES: ""
 processes:
   - name: discovery
     netns: ${NS_EDGE}

@@ -14,7 +14,7 @@ endif()
 
 # docker compose system tests (containers/, docs/deploy-docker.md). The first one builds the image
 # (containers/build-images: offline base when needed; cached afterwards), hence the timeout.
-foreach(t IN ITEMS compose_loop compose_restart)
+foreach(t IN ITEMS compose_loop compose_restart compose_fleet)
   add_test(NAME system.docker.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker/${t}.sh)
   set_tests_properties(system.docker.${t} PROPERTIES LABELS system TIMEOUT 4200 RUN_SERIAL TRUE)
 endforeach()

@@ -56,7 +56,10 @@ Context::~Context() {
 }
 
 dds::Participant& Context::participant() {
-  if (!participant_) participant_ = std::make_unique<dds::Participant>(options_.dds, id_.role);
+  if (!participant_) {
+    participant_ = std::make_unique<dds::Participant>(options_.dds, id_.role);
+    log_->info("DDS: {}", participant_->summary());
+  }
   return *participant_;
 }
 

@@ -8,9 +8,13 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
+#include <fastrtps/utils/IPLocator.h>
+
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <sstream>
+#include <vector>
 
 namespace edgefly::dds {
 
@@ -33,6 +37,9 @@ void ParticipantOptions::bind(params::Table& t) {
   t.add("dds.security_dir", &security_dir,
         "folder with DDS Security material (scripts/make-pki); empty = env EDGEFLY_SECURITY_DIR, else off; "
         "'none' = off");
+  t.add("dds.interfaces", &interfaces,
+        "IPv4 addresses (comma-separated) the UDP transport may use, e.g. 127.0.0.1 to keep DDS on this host; "
+        "empty = env EDGEFLY_DDS_INTERFACES, else every interface");
   t.add("dds.security_role", &security_role, "identity (certificate) to use from security_dir; empty = component role");
   t.rule([this]() -> std::optional<std::string> {
     if ((discovery == "client" || discovery == "super_client") && discovery_servers.empty() &&
@@ -49,12 +56,45 @@ std::string topic_name(const std::string& ns, const std::string& name) {
 
 namespace {
 
+// dds.interfaces, else env EDGEFLY_DDS_INTERFACES: "a, b" -> {"a", "b"}; empty = every interface.
+std::vector<std::string> interface_list(const ParticipantOptions& o) {
+  std::string text = o.interfaces;
+  if (text.empty() && std::getenv("EDGEFLY_DDS_INTERFACES")) text = std::getenv("EDGEFLY_DDS_INTERFACES");
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) {
+    item.erase(0, item.find_first_not_of(" \t"));
+    item.erase(item.find_last_not_of(" \t") + 1);
+    if (item.empty()) continue;
+    if (!eprosima::fastrtps::rtps::IPLocator::isIPv4(item))
+      throw params::ConfigError("dds.interfaces: '" + item + "' is not an IPv4 address (from '" + text +
+                                "'; e.g. 127.0.0.1 to keep DDS on this host, or empty for every interface)");
+    out.push_back(item);
+  }
+  return out;
+}
+
 void apply_transport(const ParticipantOptions& o, fdds::DomainParticipantQos& qos) {
-  if (o.transport == "default") return;
-  qos.transport().use_builtin_transports = false;
-  qos.transport().user_transports.clear();
-  if (o.transport == "shm+udp") qos.transport().user_transports.push_back(std::make_shared<rtps::SharedMemTransportDescriptor>());
-  qos.transport().user_transports.push_back(std::make_shared<rtps::UDPv4TransportDescriptor>());
+  const auto interfaces = interface_list(o);
+  auto udp = [&] {
+    auto d = std::make_shared<rtps::UDPv4TransportDescriptor>();
+    d->interfaceWhiteList = interfaces;
+    return d;
+  };
+  auto& t = qos.transport();
+  if (o.transport == "default") {
+    if (interfaces.empty()) return;
+    if (!t.use_builtin_transports) {
+      // An XML profile chose the transports: keep them, restrict its UDPv4 ones.
+      for (auto& d : t.user_transports)
+        if (auto* u = dynamic_cast<rtps::UDPv4TransportDescriptor*>(d.get())) u->interfaceWhiteList = interfaces;
+      return;
+    }
+  }
+  t.use_builtin_transports = false;
+  t.user_transports.clear();
+  if (o.transport != "udp") t.user_transports.push_back(std::make_shared<rtps::SharedMemTransportDescriptor>());
+  t.user_transports.push_back(udp());
 }
 
 void apply_discovery(const ParticipantOptions& o, fdds::DomainParticipantQos& qos) {
@@ -63,6 +103,11 @@ void apply_discovery(const ParticipantOptions& o, fdds::DomainParticipantQos& qo
   auto& dc = qos.wire_protocol().builtin.discovery_config;
   if (o.discovery == "simple" || (o.discovery == "auto" && servers.empty())) {
     dc.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::SIMPLE;
+    // Fast DDS 2.9 turns a SIMPLE participant into a CLIENT of ROS_DISCOVERY_SERVER when that
+    // variable is set (RTPSDomainImpl::clientServerEnvironmentCreationOverride): "simple" asked for
+    // explicitly must win, e.g. with DDS Security, whose discovery server aborts on 2.9.1
+    // (docs/security.md). Runs on the creating thread before the participant exists.
+    if (o.discovery == "simple") ::unsetenv("ROS_DISCOVERY_SERVER");
     return;
   }
   rtps::RemoteServerList_t list;
@@ -146,6 +191,17 @@ Participant::Participant(const ParticipantOptions& options, const std::string& n
                                       : " (security on: check certificate validity, the permissions subject "
                                         "order 'CN=..., O=..., C=...' and file:// URIs; scripts/check-pki)"));
   }
+  // One line for the component's start-up log: what this participant really uses.
+  const auto& dc = qos.wire_protocol().builtin.discovery_config;
+  const bool simple = dc.discoveryProtocol == eprosima::fastrtps::rtps::DiscoveryProtocol_t::SIMPLE;
+  std::string sec = "off";
+  for (const auto& p : qos.properties().properties())
+    if (p.name() == "dds.sec.auth.builtin.PKI-DH.identity_certificate") sec = "on (" + p.value() + ")";
+  std::string ifs;
+  for (const auto& a : interface_list(options)) ifs += (ifs.empty() ? "" : ",") + a;
+  summary_ = "domain " + std::to_string(options.domain_id) + ", discovery " +
+             (simple ? std::string("simple") : "client of " + std::to_string(dc.m_DiscoveryServers.size()) + " server(s)") +
+             ", transport " + options.transport + (ifs.empty() ? "" : " (UDP on " + ifs + ")") + ", security " + sec;
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw std::runtime_error("DDS: cannot create publisher/subscriber for " + name);

@@ -13,6 +13,7 @@
 #include <openssl/x509.h>
 #include <openssl/x509_vfy.h>
 #include <tinyxml2.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -159,6 +160,13 @@ class Checker {
     }
     const std::string path = uri.substr(7);
     std::ifstream f(path);
+    if (!f && std::filesystem::exists(path)) {
+      // Typical in containers: the material belongs to the user who ran make-pki, keys mode 600.
+      problem(what + ": " + path + " exists but this process (uid " + std::to_string(::getuid()) +
+              ") cannot read it. Fix: give the files to that user (scripts/make-pki DIR --owner " +
+              std::to_string(::getuid()) + ":" + std::to_string(::getgid()) + ", or chown)");
+      return std::nullopt;
+    }
     if (!f) {
       std::string hint;
       const auto dir = std::filesystem::path(path).parent_path();

@@ -177,7 +177,7 @@ struct MpcFleet::Impl {
           p, dds::topic_name(ns, "reference"), dds::Qos::state(),
           [this, &s](const trajectory_msgs::msg::MultiDOFJointTrajectory& m, const dds::SampleMeta&) { on_reference(s, m); });
       s.timing_reader = std::make_unique<TimingReader>(
-          p, dds::topic_name(ns, "relay/loop_timing"), dds::Qos::stream(10),
+          p, dds::topic_name(ns, "relay/loop_timing"), dds::Qos::timing_feedback(),
           [this, &s](const edgefly::msg::LoopTiming& m, const dds::SampleMeta&) {
             if (m.controller_id() != config.controller_id || !std::isfinite(m.rtt_ms()) || m.rtt_ms() < 0) return;
             std::lock_guard<std::mutex> lock(s.mutex);

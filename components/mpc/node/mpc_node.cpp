@@ -156,7 +156,7 @@ struct MpcNode::Impl {
         p, ctx.topic("reference"), dds::Qos::state(),
         [this](const trajectory_msgs::msg::MultiDOFJointTrajectory& m, const dds::SampleMeta&) { on_reference(m); });
     timing_reader = std::make_unique<TimingReader>(
-        p, ctx.topic("relay/loop_timing"), dds::Qos::stream(10),
+        p, ctx.topic("relay/loop_timing"), dds::Qos::timing_feedback(),
         [this](const edgefly::msg::LoopTiming& m, const dds::SampleMeta&) {
           if (m.controller_id() != config.controller_id || !std::isfinite(m.rtt_ms()) || m.rtt_ms() < 0) return;
           std::lock_guard<std::mutex> lock(mutex);

@@ -187,7 +187,13 @@ struct RecorderNode::Impl {
           if (first_ref_ns == 0) first_ref_ns = s0.t_ns;
           for (const auto& s : pv.samples) ref[s.t_ns] = s.p_W;
         });
-    dds::Qos cmd_qos = stream;
+    // What the MPC publishes is read best-effort: a reliable reader answers the writer's heartbeats
+    // with ACKNACKs that the MPC process must receive and handle at 100 Hz per topic (measuring must
+    // not load the measured controller; docs/results.md). Loss on the edge host is nil; gaps show
+    // in the seq columns.
+    dds::Qos edge_stream = stream;
+    edge_stream.reliable = false;
+    dds::Qos cmd_qos = edge_stream;
     cmd_qos.exclusive_ownership = config.exclusive_ownership;
     cmd_reader = std::make_unique<decltype(cmd_reader)::element_type>(
         p, ctx.topic("mpc/command"), cmd_qos, [this](const edgefly::msg::MpcCommand& m, const dds::SampleMeta&) {
@@ -233,7 +239,7 @@ struct RecorderNode::Impl {
           have_status = true;
         });
     diag_reader = std::make_unique<decltype(diag_reader)::element_type>(
-        p, ctx.topic("mpc/diagnostics"), stream, [this](const edgefly::msg::MpcDiagnostics& m, const dds::SampleMeta&) {
+        p, ctx.topic("mpc/diagnostics"), edge_stream, [this](const edgefly::msg::MpcDiagnostics& m, const dds::SampleMeta&) {
           diag_csv->row(rel_s(convert::from_msg_time(m.header().stamp())), m.controller_id(), m.backend(), m.seq(),
                         int(m.status()), m.iterations(), m.cost(), m.solve_time_us(), m.max_defect(),
                         m.odom_rejected_nonfinite(), m.odom_rejected_stale(), m.odom_rejected_order(),

@@ -4,7 +4,8 @@
 # (discovery server, MPC) and the simulated robot (vehicle, relay, reference: a circle) with host
 # networking, records EDGEFLY_LOOP_FLIGHT_S (default 20) s of flight, and checks the recorder's summary.json:
 #   relay.accepted > 0, tracking.rms_error_after_ramp_m < 0.15, timing.complete_chain_fraction
-#   >= 0.99, relay.final_state NOMINAL.
+#   >= 0.99, relay.final_state NOMINAL, and (with the default DDS Security on) that every component
+#   logged security on with simple discovery.
 # Removes every container it made (trap), also on failure. Env: see lib.sh; EDGEFLY_DDS_PROFILE
 # (profiles.xml | udp-only.xml) and EDGEFLY_IPC (host | private) select the transport.
 # shellcheck source=test/system/docker/lib.sh
@@ -24,6 +25,8 @@ check tracking.rms_error_after_ramp_m "$(j tracking.rms_error_after_ramp_m)" '<'
 check timing.complete_chain_fraction "$(j timing.complete_chain_fraction)" '>=' 0.99
 final=$(j relay.final_state)
 if [ "$final" = NOMINAL ]; then echo "ok   relay.final_state = NOMINAL"; else echo "FAIL relay.final_state = $final (want NOMINAL)"; CHECK_FAILED=1; fi
+# The compose defaults (edgefly.env) fly with DDS Security on and simple discovery: say so, from the logs.
+check_security_logs mpc state-publisher command-relay reference-generator recorder
 # shellcheck disable=SC2046
 restarted=$(docker inspect -f '{{.Name}} {{.RestartCount}}' $(docker ps -aq --filter "label=com.docker.compose.project=$PROJECT") | awk '$2 != 0')
 [ -z "$restarted" ] || { echo "FAIL containers restarted during the run: $restarted"; CHECK_FAILED=1; }

@@ -63,13 +63,24 @@ setup_project() {
   export ROS_DISCOVERY_SERVER="127.0.0.1:$EDGEFLY_DISCOVERY_PORT"
   export EDGEFLY_STATE_PUBLISHER_PORT=$((base + 101)) EDGEFLY_REFERENCE_PORT=$((base + 102))
   export EDGEFLY_MPC_PORT=$((base + 103)) EDGEFLY_RELAY_PORT=$((base + 104)) EDGEFLY_RECORDER_PORT=$((base + 105))
-  export EDGEFLY_MPC_STANDBY_PORT=$((base + 106))
+  export EDGEFLY_MPC_STANDBY_PORT=$((base + 106)) EDGEFLY_FLEET_MPC_PORT=$((base + 107)) EDGEFLY_FLEET_SIM_PORT=$((base + 108))
   export EDGEFLY_RUNS_DIR="$WORK/runs" EDGEFLY_BRINGUP_DIR="$REPO_ROOT/bringup"
   # The transport: the env file's unless the caller exported one.
   : "${EDGEFLY_IPC:=$(sed -n 's/^EDGEFLY_IPC=//p' "$ENV_FILE")}" "${EDGEFLY_DDS_PROFILE:=$(sed -n 's/^EDGEFLY_DDS_PROFILE=//p' "$ENV_FILE")}"
   export EDGEFLY_IPC EDGEFLY_DDS_PROFILE
+  # DDS Security and discovery: the env file's (security on, simple discovery) unless exported.
+  : "${EDGEFLY_SECURITY_DIR:=$(sed -n 's/^EDGEFLY_SECURITY_DIR=//p' "$ENV_FILE")}" "${EDGEFLY_DISCOVERY:=$(sed -n 's/^EDGEFLY_DISCOVERY=//p' "$ENV_FILE")}"
+  export EDGEFLY_SECURITY_DIR EDGEFLY_DISCOVERY EDGEFLY_PKI_DIR="$WORK/pki"
+  if [ "$EDGEFLY_SECURITY_DIR" != none ]; then
+    # A fresh PKI per run, readable by the containers' uid 10001 (chown needs root).
+    [ "$(id -u)" -eq 0 ] || fail "security is on (EDGEFLY_SECURITY_DIR=$EDGEFLY_SECURITY_DIR) and the PKI for uid 10001 needs root; run as root or export EDGEFLY_SECURITY_DIR=none EDGEFLY_DISCOVERY=auto"
+    "$REPO_ROOT/scripts/make-pki" "$WORK/pki" --owner 10001:10001 --days 2 > "$WORK/make-pki.log" 2>&1 \
+      || { cat "$WORK/make-pki.log"; fail "scripts/make-pki failed"; }
+  else
+    mkdir -p "$WORK/pki"
+  fi
   local p
-  for p in $((base + 101)) $((base + 102)) $((base + 103)) $((base + 104)) $((base + 105)) $((base + 106)); do
+  for p in $(seq $((base + 101)) $((base + 108))); do
     if (exec 3<>"/dev/tcp/127.0.0.1/$p") 2>/dev/null; then fail "port $p already answers on this host (another run?)"; fi
   done
   if grep -q "$(printf ':%04X ' "$EDGEFLY_DISCOVERY_PORT")" /proc/net/udp 2>/dev/null; then
@@ -162,7 +173,7 @@ cgroup_of() {
 start_loop() {
   export EDGEFLY_RECORD_S=${EDGEFLY_RECORD_S:-300}
   local edge=(discovery mpc "${EXTRA_EDGE_SERVICES[@]}")
-  log "up: ${edge[*]} state-publisher command-relay (project $PROJECT, domain $EDGEFLY_DOMAIN_ID, discovery :$EDGEFLY_DISCOVERY_PORT, ipc $EDGEFLY_IPC, $EDGEFLY_DDS_PROFILE)"
+  log "up: ${edge[*]} state-publisher command-relay (project $PROJECT, domain $EDGEFLY_DOMAIN_ID, discovery $EDGEFLY_DISCOVERY (server :$EDGEFLY_DISCOVERY_PORT), security dir $EDGEFLY_SECURITY_DIR, DDS interfaces '${EDGEFLY_DDS_INTERFACES:-all}', ipc $EDGEFLY_IPC, $EDGEFLY_DDS_PROFILE)"
   dc up -d "${edge[@]}" state-publisher command-relay > "$WORK/up.log" 2>&1 || { cat "$WORK/up.log"; fail "docker-compose up failed"; }
   wait_healthy 90 "${edge[@]}" state-publisher command-relay
   if [ -n "${WITH_MPC_CGROUP:-}" ]; then
@@ -225,4 +236,16 @@ check() {
   else
     echo "FAIL $1 = $2 (want $3 $4)"; CHECK_FAILED=1
   fi
+}
+
+# check_security_logs SERVICE...: with security on (EDGEFLY_SECURITY_DIR != none), each service's log
+# must show its participant on DDS Security with simple discovery (the compose defaults).
+check_security_logs() {
+  [ "$EDGEFLY_SECURITY_DIR" != none ] || { echo "note security off (EDGEFLY_SECURITY_DIR=none): not checked"; return 0; }
+  local s
+  for s in "$@"; do
+    # grep reads to the end (no -q): an early exit would SIGPIPE docker logs and fail the pipefail pipeline.
+    if docker logs "$(cid_of "$s")" 2>&1 | grep "DDS: .*discovery simple.*security on" > /dev/null; then echo "ok   $s: DDS Security on, simple discovery"
+    else echo "FAIL $s: its log has no 'DDS: ... discovery simple ... security on'"; CHECK_FAILED=1; fi
+  done
 }

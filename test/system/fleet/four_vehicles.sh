@@ -2,10 +2,10 @@
 # System test (issue: fleet): four vehicles fly at once. scripts/fleet-launch generates the launch
 # file (discovery server, edgefly-fleet-sim with 4 vehicles + relays + references on the robot side,
 # edgefly-mpc-fleet with their 4 NMPCs on the edge side, closed over real DDS on loopback);
-# edgefly-launch runs it for 25 s. Asserts, for every vehicle uav1..uav4 (its summary.json): final
-# relay state NOMINAL, never FALLBACK/LAND, no gap between accepted commands above 200 ms (a COAST
-# shorter than that, from a stall of this shared machine, is tolerated as in netns_loop.sh), RMS
-# error after the ramp-in <= 0.10 m, a complete timing chain, and four distinct altitudes.
+# edgefly-launch runs it for 25 s. Asserts, for every vehicle uav1..uav4 (its summary.json): the
+# relay stayed NOMINAL (final state NOMINAL, never COAST, FALLBACK or LAND), RMS error after the
+# ramp-in <= 0.10 m, a complete timing chain, >= 1000 accepted commands, and four distinct altitudes;
+# it prints each vehicle's longest gap between accepted commands.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../../.." && pwd)
 bin="${EDGEFLY_BIN:-$root/build/bin}"
@@ -23,7 +23,7 @@ failed=0
 for k in 1 2 3 4; do
   echo "uav$k:"
   python3 test/tools/check_run.py "runs/$run/uav$k" --rms-max 0.10 --chain-min 0.99 \
-    --final-state NOMINAL --states-exclude FALLBACK,LAND --min-commands 1000 || failed=1
+    --final-state NOMINAL --states-exclude COAST,FALLBACK,LAND --min-commands 1000 || failed=1
 done
 # The fleet really is four different vehicles: four altitudes (0.25 m apart by default).
 python3 - "runs/$run" <<'PY' || failed=1
@@ -32,9 +32,8 @@ s = [json.load(open(f"{sys.argv[1]}/uav{k}/summary.json")) for k in range(1, 5)]
 alts = [v["layout"]["altitude_m"] for v in s]
 gaps = [round(v["relay"]["max_command_gap_ms"], 1) for v in s]
 ok_alt = len(set(round(a, 3) for a in alts)) == 4
-ok_gap = max(gaps) <= 200.0
 print(f"  {'ok  ' if ok_alt else 'FAIL'} distinct altitudes: {alts}")
-print(f"  {'ok  ' if ok_gap else 'FAIL'} longest gap between accepted commands [ms]: {gaps} (<= 200)")
-sys.exit(0 if ok_alt and ok_gap else 1)
+print(f"  note longest gap between accepted commands [ms]: {gaps}")
+sys.exit(0 if ok_alt else 1)
 PY
 exit $failed

@@ -64,6 +64,9 @@ def main():
                 if "value" not in e:
                     sys.exit("smoke_plan: %s env %s has no literal value" % (name, e["name"]))
                 args += ["--env", "%s=%s" % (e["name"], e["value"])]
+            # This host's test rule (scripts/run-tests): DDS stays on loopback; not part of the chart.
+            if os.environ.get("EDGEFLY_DDS_INTERFACES"):
+                args += ["--env", "EDGEFLY_DDS_INTERFACES=" + os.environ["EDGEFLY_DDS_INTERFACES"]]
             for m in c.get("volumeMounts", []):
                 v = vols[m["name"]]
                 if "configMap" in v:

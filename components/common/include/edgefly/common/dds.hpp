@@ -37,6 +37,7 @@ struct ParticipantOptions {
   std::string discovery_servers;      // "host:port;host:port" — position = server id; else ROS_DISCOVERY_SERVER
   std::string security_dir;           // folder with DDS Security material ("" = security off)
   std::string security_role;          // identity in security_dir (defaults to the component's role)
+  std::string interfaces;             // IPv4 addresses UDP may use ("" = env EDGEFLY_DDS_INTERFACES, else all)
 
   void bind(params::Table& table);
 };
@@ -72,9 +73,12 @@ class Participant {
   }
 
   const std::string& name() const { return name_; }
+  /// "domain 0, discovery simple, transport default (UDP on 127.0.0.1), security on (file://...)".
+  const std::string& summary() const { return summary_; }
 
  private:
   std::string name_;
+  std::string summary_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
@@ -96,6 +100,9 @@ struct Qos {
   static Qos command() { Qos q; q.reliable = true; return q; }
   static Qos status() { Qos q; q.reliable = true; q.transient_local = true; return q; }
   static Qos stream(int depth) { Qos q; q.reliable = true; q.depth = depth; return q; }
+  /// The MPC's read of the relay's loop timing: best-effort (a lost sample only thins the delay
+  /// estimate's window), so the MPC process sends no ACKNACK per sample.
+  static Qos timing_feedback() { Qos q; q.depth = 10; return q; }
 };
 
 eprosima::fastdds::dds::DataWriterQos writer_qos(const Qos& q);
