@@ -10,7 +10,8 @@ vars:
   MPC_EXTRA: "delay.compensation=true"
 processes:
   - name: link
-    command: [edgefly-link-emulator, --config, "${CFG}/link_emulator.yaml", --set, dds.discovery=simple]
+    command: [edgefly-link-emulator, --config, "${CFG}/link_emulator.yaml", --set, dds.discovery=simple,
+              --set, "output_json=${RUN_DIR}/link_emulator.json"]
     ready: {http: "http://127.0.0.1:9106/healthz"}
   - name: vehicle
     command: [edgefly-state-publisher, --config, "${CFG}/state_publisher.yaml", --set, dds.discovery=simple, --domain-id, "0"]

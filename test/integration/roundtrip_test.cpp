@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <condition_variable>
+#include <cstdlib>
 #include <mutex>
 #include <optional>
 
@@ -84,6 +85,26 @@ TEST(MessagesRoundTrip, EveryTypeSimpleDiscovery) {
   run_all(opts, ns);
 }
 
+// Fast DDS 2.9 makes a simple participant a client of ROS_DISCOVERY_SERVER when it is set; an explicit
+// dds.discovery=simple must still be simple (DDS Security needs it). The server named here does not
+// exist, so both sides would wait for it forever without the override.
+TEST(MessagesRoundTrip, ExplicitSimpleDiscoveryIgnoresRosDiscoveryServer) {
+  const std::string dead_server = "127.0.0.1:" + std::to_string(edgefly::test::free_port());
+  ::setenv("ROS_DISCOVERY_SERVER", dead_server.c_str(), 1);
+  const std::string ns = unique_ns("simple_env");
+  Process echo({echo_bin(), "--namespace", ns, "--domain-id", "8", "--set", "dds.discovery=simple",
+                "--set", "dds.interfaces=127.0.0.1"});
+  ASSERT_TRUE(echo.wait_for_output("echoing", 10s)) << echo.output();
+  EXPECT_NE(echo.output().find("discovery simple, transport default (UDP on 127.0.0.1)"), std::string::npos)
+      << echo.output();
+  edgefly::dds::ParticipantOptions opts;
+  opts.domain_id = 8;
+  opts.discovery = "simple";
+  opts.interfaces = "127.0.0.1";
+  run_all(opts, ns);
+  EXPECT_EQ(std::getenv("ROS_DISCOVERY_SERVER"), nullptr);
+}
+
 TEST(MessagesRoundTrip, EveryTypeThroughDiscoveryServer) {
   const int port = edgefly::test::free_port();
   const std::string server = "127.0.0.1:" + std::to_string(port);
@@ -105,6 +126,12 @@ TEST(Config, BadKeyExitsTwoNamingTheKey) {
   Process bad({echo_bin(), "--set", "dds.domain_idd=3"});
   EXPECT_EQ(bad.wait(10s), 2);
   EXPECT_NE(bad.output().find("dds.domain_idd"), std::string::npos) << bad.output();
+}
+
+TEST(Config, BadInterfaceExitsTwoNamingKeyAndValue) {
+  Process bad({echo_bin(), "--set", "dds.interfaces=127.0.0.1,wlan0"});
+  EXPECT_EQ(bad.wait(10s), 2);
+  EXPECT_NE(bad.output().find("dds.interfaces: 'wlan0' is not an IPv4 address"), std::string::npos) << bad.output();
 }
 
 TEST(Config, OutOfRangeValueNamesKeyValueAndRange) {

@@ -11,9 +11,16 @@
 #include <nav_msgs/msg/OdometryPubSubTypes.h>
 #include <trajectory_msgs/msg/MultiDOFJointTrajectoryPubSubTypes.h>
 
-#include <condition_variable>
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
+#include <condition_variable>
+#include <filesystem>
+#include <fstream>
 #include <functional>
+#include <mutex>
+#include <string>
+#include <vector>
 #include <queue>
 #include <thread>
 
@@ -24,6 +31,7 @@ struct Config {
   int robot_domain_id = 0;   // domain of the robot-side components
   int edge_domain_id = 1;    // domain of the edge-side MPC
   int seed = 1;
+  std::string output_json;   // "" = none; else the realized delays per topic, written at the end
   DirectionParams uplink;    // robot -> edge (odometry, reference, loop timing)
   DirectionParams downlink;  // edge -> robot (MPC command, diagnostics)
   Config() {
@@ -37,6 +45,9 @@ struct Config {
     t.add("robot_domain_id", &robot_domain_id, "DDS domain of the robot side", 0, 232);
     t.add("edge_domain_id", &edge_domain_id, "DDS domain of the edge side", 0, 232);
     t.add("seed", &seed, "random seed of loss and jitter", 0, 1 << 30);
+    t.add("output_json", &output_json,
+          "write the link's realized one-way delay per topic (scheduled minus arrival, mean / median / p99) "
+          "here at the end; empty = only the log");
     uplink.bind(t, "uplink");
     downlink.bind(t, "downlink");
     t.rule([this]() -> std::optional<std::string> {
@@ -113,16 +124,43 @@ class Scheduler {
   std::thread thread_;
 };
 
+/// The delays the link really imposed on one topic's samples (scheduled delivery minus arrival at the
+/// emulator): with preserve_order a sample also waits for earlier ones of its direction, so the mean
+/// exceeds the configured delay when samples are denser than the jitter. Bounded like the lateness.
+struct RealizedDelays {
+  std::mutex mutex;
+  std::vector<double> ms;
+  void add(double d_ms) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (ms.size() < 2'000'000) ms.push_back(d_ms);
+  }
+  nlohmann::json summary() {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (ms.empty()) return {{"count", 0}};
+    std::vector<double> v = ms;
+    std::sort(v.begin(), v.end());
+    double sum = 0.0;
+    for (double d : v) sum += d;
+    return {{"count", v.size()}, {"mean_ms", sum / static_cast<double>(v.size())}, {"median_ms", v[v.size() / 2]},
+            {"p99_ms", v[std::min(v.size() - 1, v.size() * 99 / 100)]}};
+  }
+};
+
 struct Forwarder {
+  explicit Forwarder(std::string topic_name, std::string direction)
+      : name(std::move(topic_name)), dir(std::move(direction)) {}
   virtual ~Forwarder() = default;
+  std::string name, dir;
+  RealizedDelays realized;
 };
 
 template <class Msg, class PubSub>
 struct TypedForwarder : Forwarder {
   TypedForwarder(dds::Participant& from, dds::Participant& to, const std::string& topic, const dds::Qos& qos,
                  LinkModel& link, std::mutex& link_mutex, Scheduler& scheduler, TimeNs start_ns,
-                 metrics::Counter& lost, metrics::Counter& passed)
-      : writer(to, topic, qos),
+                 metrics::Counter& lost, metrics::Counter& passed, const std::string& name, const std::string& dir)
+      : Forwarder(name, dir),
+        writer(to, topic, qos),
         reader(from, topic, qos, [&, start_ns](const Msg& m, const dds::SampleMeta&) {
           const TimeNs now = now_mono_ns();
           std::optional<TimeNs> at;
@@ -135,6 +173,7 @@ struct TypedForwarder : Forwarder {
             return;
           }
           passed.inc();
+          realized.add(ns_to_s(*at - now) * 1e3);
           scheduler.push(*at, [this, copy = m]() { writer.write(copy); });
         }) {}
   dds::Writer<Msg, PubSub> writer;
@@ -161,17 +200,17 @@ void run(app::Context& ctx, const Config& config) {
 
   std::vector<std::unique_ptr<Forwarder>> fw;
   fw.push_back(std::make_unique<TypedForwarder<nav_msgs::msg::Odometry, nav_msgs::msg::OdometryPubSubType>>(
-      robot, edge, ctx.topic("odometry"), dds::Qos::state(), up, up_mutex, up_sched, start, up_lost, up_pass));
+      robot, edge, ctx.topic("odometry"), dds::Qos::state(), up, up_mutex, up_sched, start, up_lost, up_pass, "odometry", "up"));
   fw.push_back(std::make_unique<TypedForwarder<trajectory_msgs::msg::MultiDOFJointTrajectory,
                                                trajectory_msgs::msg::MultiDOFJointTrajectoryPubSubType>>(
-      robot, edge, ctx.topic("reference"), dds::Qos::state(), up, up_mutex, up_sched, start, up_lost, up_pass));
+      robot, edge, ctx.topic("reference"), dds::Qos::state(), up, up_mutex, up_sched, start, up_lost, up_pass, "reference", "up"));
   fw.push_back(std::make_unique<TypedForwarder<edgefly::msg::LoopTiming, edgefly::msg::LoopTimingPubSubType>>(
-      robot, edge, ctx.topic("relay/loop_timing"), dds::Qos::stream(50), up, up_mutex, up_sched, start, up_lost, up_pass));
+      robot, edge, ctx.topic("relay/loop_timing"), dds::Qos::stream(50), up, up_mutex, up_sched, start, up_lost, up_pass, "relay/loop_timing", "up"));
   fw.push_back(std::make_unique<TypedForwarder<edgefly::msg::MpcCommand, edgefly::msg::MpcCommandPubSubType>>(
-      edge, robot, ctx.topic("mpc/command"), dds::Qos::command(), down, down_mutex, down_sched, start, dn_lost, dn_pass));
+      edge, robot, ctx.topic("mpc/command"), dds::Qos::command(), down, down_mutex, down_sched, start, dn_lost, dn_pass, "mpc/command", "down"));
   fw.push_back(std::make_unique<TypedForwarder<edgefly::msg::MpcDiagnostics, edgefly::msg::MpcDiagnosticsPubSubType>>(
       edge, robot, ctx.topic("mpc/diagnostics"), dds::Qos::stream(50), down, down_mutex, down_sched, start, dn_lost,
-      dn_pass));
+      dn_pass, "mpc/diagnostics", "down"));
   ctx.serve_http([] { return metrics::Health{}; });
   ctx.log().info("link up: robot domain {} <-> edge domain {}; up {} ms ± {} ({}), loss {} %; down {} ms ± {} ({}), loss {} %",
                  config.robot_domain_id, config.edge_domain_id, config.uplink.delay_ms, config.uplink.jitter_ms,
@@ -185,6 +224,26 @@ void run(app::Context& ctx, const Config& config) {
     ctx.log().info("{}: {} samples, lateness median {:.0f} us, p99 {:.0f} us, max {:.0f} us (the emulator's own added latency)",
                    s == &up_sched ? "uplink" : "downlink", v.size(), v[v.size() / 2],
                    v[std::min(v.size() - 1, v.size() * 99 / 100)], v.back());
+  }
+  nlohmann::json out = {{"uplink", {{"configured_delay_ms", config.uplink.delay_ms}}},
+                        {"downlink", {{"configured_delay_ms", config.downlink.delay_ms}}}};
+  for (auto& f : fw) {
+    const auto sum = f->realized.summary();
+    out[f->dir == "up" ? "uplink" : "downlink"]["topics"][f->name] = sum;
+    if (sum.contains("mean_ms"))
+      ctx.log().info("{} {}: realized link delay mean {:.2f} ms, median {:.2f}, p99 {:.2f} ({} samples)", f->dir, f->name,
+                     sum["mean_ms"].get<double>(), sum["median_ms"].get<double>(), sum["p99_ms"].get<double>(),
+                     sum["count"].get<std::size_t>());
+  }
+  if (!config.output_json.empty()) {
+    const std::filesystem::path path(config.output_json);
+    std::error_code ec;
+    if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
+    std::ofstream f(path);
+    if (f << out.dump(2) << "\n")
+      ctx.log().info("wrote {}", config.output_json);
+    else
+      ctx.log().error("output_json: cannot write {} (is the folder writable?)", config.output_json);
   }
   ctx.log().info("lost: up {} of {}, down {} of {}", up_lost.value(), up_lost.value() + up_pass.value(), dn_lost.value(),
                  dn_lost.value() + dn_pass.value());
