@@ -1,12 +1,14 @@
 # The closed loop on one host over loopback: discovery server (the ROS master's role), the four
 # components as separate processes, and the recorder, which ends the run after DURATION seconds.
 #   edgefly-launch bringup/launch/loopback.launch.yaml --var DURATION=30 --var TRAJECTORY=circle
+#   ... --var MPC_EXTRA=solver=ceres     (one more --set for the MPC, e.g. the other backend)
 run_dir: runs/${RUN_NAME}
 vars:
   DURATION: "40"
   TRAJECTORY: helix
   DS_PORT: "11811"
   CFG: ${LAUNCH_DIR}/../uav1
+  MPC_EXTRA: "solver=riccati"
 env:
   ROS_DISCOVERY_SERVER: "127.0.0.1:${DS_PORT}"
 processes:
@@ -19,7 +21,7 @@ processes:
     after: [discovery]
     ready: {http: "http://127.0.0.1:9101/healthz"}
   - name: mpc
-    command: [edgefly-mpc, --config, "${CFG}/mpc.yaml"]
+    command: [edgefly-mpc, --config, "${CFG}/mpc.yaml", --set, "${MPC_EXTRA}"]
     after: [discovery]
     ready: {http: "http://127.0.0.1:9103/healthz"}
   - name: relay

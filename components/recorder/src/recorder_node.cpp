@@ -124,6 +124,7 @@ struct RecorderNode::Impl {
     std::string cgroup;
     CpuRate rate;
     std::vector<double> us, sy;
+    double rss_max_mib = 0.0;  // processes: the largest resident set seen (summed over same-named processes)
   };
   std::vector<CpuSource> cpu_sources;
   std::thread cpu_thread;
@@ -269,11 +270,15 @@ struct RecorderNode::Impl {
         if (src.kind == "process") {
           CpuTimes sum;
           const auto pids = find_pids_by_name(src.name);
-          for (int pid : pids)
+          double rss_mib = 0.0;
+          for (int pid : pids) {
             if (auto pt = read_process_cpu(pid)) {
               sum.user_s += pt->user_s;
               sum.system_s += pt->system_s;
             }
+            rss_mib += read_process_rss_mib(pid).value_or(0.0);
+          }
+          src.rss_max_mib = std::max(src.rss_max_mib, rss_mib);
           if (!pids.empty()) t = sum;
         } else if (src.kind == "cgroup") {
           t = read_cgroup_cpu(src.cgroup);
@@ -362,6 +367,7 @@ struct RecorderNode::Impl {
                                                          for (std::size_t i = 0; i < src.us.size(); ++i) t.push_back(src.us[i] + src.sy[i]);
                                                          return t;
                                                        }(), 0.99)}};
+      if (src.kind == "process") cpu[src.name]["rss_max_mib"] = src.rss_max_mib;
     }
     j["cpu"] = cpu;
     j["cpu"]["cores"] = std::thread::hardware_concurrency();

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace edgefly::recorder {
@@ -24,6 +25,20 @@ std::optional<CpuTimes> read_process_cpu(int pid) {
   }
   const double hz = static_cast<double>(sysconf(_SC_CLK_TCK));
   return CpuTimes{static_cast<double>(utime) / hz, static_cast<double>(stime) / hz};
+}
+
+std::optional<double> read_process_rss_mib(int pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string key;
+  while (in >> key) {
+    if (key == "VmRSS:") {
+      double kib = 0.0;
+      if (in >> kib) return kib / 1024.0;
+      return std::nullopt;
+    }
+    in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+  }
+  return std::nullopt;
 }
 
 std::optional<CpuTimes> read_cgroup_cpu(const std::string& dir) {

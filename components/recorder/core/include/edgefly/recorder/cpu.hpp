@@ -17,6 +17,8 @@ struct CpuTimes {
 
 /// utime/stime of a process, summed over its threads. nullopt if it is gone.
 std::optional<CpuTimes> read_process_cpu(int pid);
+/// Resident memory (VmRSS of /proc/<pid>/status) in MiB. nullopt if it is gone.
+std::optional<double> read_process_rss_mib(int pid);
 /// user/system usec of a cgroup v2 folder (e.g. /sys/fs/cgroup/system.slice/docker-<id>.scope).
 std::optional<CpuTimes> read_cgroup_cpu(const std::string& cgroup_dir);
 /// Host totals over all cores, from /proc/stat.
