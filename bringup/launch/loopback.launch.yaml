@@ -2,6 +2,7 @@
 # components as separate processes, and the recorder, which ends the run after DURATION seconds.
 #   edgefly-launch bringup/launch/loopback.launch.yaml --var DURATION=30 --var TRAJECTORY=circle
 #   ... --var MPC_EXTRA=solver=ceres     (one more --set for the MPC, e.g. the other backend)
+#   ... --var DDS_PROFILE=profiles.xml   (shared memory + UDPv4 instead of UDPv4 only)
 run_dir: runs/${RUN_NAME}
 vars:
   DURATION: "40"
@@ -9,8 +10,12 @@ vars:
   DS_PORT: "11811"
   CFG: ${LAUNCH_DIR}/../uav1
   MPC_EXTRA: "solver=riccati"
+  # DDS transports (bringup/dds/): udp-only.xml (default: UDPv4 on loopback had the lower median
+  # latency, docs/results.md) or profiles.xml (shared memory + UDPv4).
+  DDS_PROFILE: udp-only.xml
 env:
   ROS_DISCOVERY_SERVER: "127.0.0.1:${DS_PORT}"
+  FASTRTPS_DEFAULT_PROFILES_FILE: "${LAUNCH_DIR}/../dds/${DDS_PROFILE}"
 processes:
   - name: discovery
     command: [fastdds, discovery, -i, "0", -l, 127.0.0.1, -p, "${DS_PORT}"]

@@ -8,6 +8,9 @@ vars:
   TRAJECTORY: helix
   CFG: ${LAUNCH_DIR}/../uav1
   MPC_EXTRA: "delay.compensation=true"
+  DDS_PROFILE: udp-only.xml         # or profiles.xml (shared memory + UDPv4), as loopback.launch.yaml
+env:
+  FASTRTPS_DEFAULT_PROFILES_FILE: "${LAUNCH_DIR}/../dds/${DDS_PROFILE}"
 processes:
   - name: link
     command: [edgefly-link-emulator, --config, "${CFG}/link_emulator.yaml", --set, dds.discovery=simple,

@@ -95,7 +95,7 @@ TEST(MessagesRoundTrip, ExplicitSimpleDiscoveryIgnoresRosDiscoveryServer) {
   Process echo({echo_bin(), "--namespace", ns, "--domain-id", "8", "--set", "dds.discovery=simple",
                 "--set", "dds.interfaces=127.0.0.1"});
   ASSERT_TRUE(echo.wait_for_output("echoing", 10s)) << echo.output();
-  EXPECT_NE(echo.output().find("discovery simple, transport default (UDP on 127.0.0.1)"), std::string::npos)
+  EXPECT_NE(echo.output().find("discovery simple, transport default: SHM+UDPv4 (UDP on 127.0.0.1)"), std::string::npos)
       << echo.output();
   edgefly::dds::ParticipantOptions opts;
   opts.domain_id = 8;

@@ -197,11 +197,18 @@ Participant::Participant(const ParticipantOptions& options, const std::string& n
   std::string sec = "off";
   for (const auto& p : qos.properties().properties())
     if (p.name() == "dds.sec.auth.builtin.PKI-DH.identity_certificate") sec = "on (" + p.value() + ")";
-  std::string ifs;
+  std::string ifs, transports = qos.transport().use_builtin_transports ? "SHM+UDPv4 (builtin)" : "";
   for (const auto& a : interface_list(options)) ifs += (ifs.empty() ? "" : ",") + a;
+  for (const auto& d : qos.transport().user_transports) {
+    const char* kind = dynamic_cast<rtps::SharedMemTransportDescriptor*>(d.get()) ? "SHM"
+                       : dynamic_cast<rtps::UDPv4TransportDescriptor*>(d.get()) ? "UDPv4"
+                                                                                 : "other";
+    transports += (transports.empty() ? "" : "+") + std::string(kind);
+  }
   summary_ = "domain " + std::to_string(options.domain_id) + ", discovery " +
              (simple ? std::string("simple") : "client of " + std::to_string(dc.m_DiscoveryServers.size()) + " server(s)") +
-             ", transport " + options.transport + (ifs.empty() ? "" : " (UDP on " + ifs + ")") + ", security " + sec;
+             ", transport " + options.transport + ": " + transports + (ifs.empty() ? "" : " (UDP on " + ifs + ")") +
+             ", security " + sec;
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw std::runtime_error("DDS: cannot create publisher/subscriber for " + name);

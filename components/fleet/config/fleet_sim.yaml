@@ -20,7 +20,7 @@ validation:
 type: circle
 altitude_m: 1.5
 centre_xy_m: [0.0, 0.0]
-reference_rate_hz: 100
+reference_rate_hz: 20                 # the 1.5 s preview covers the 1 s horizon; 20 Hz, as bringup/uav1 (DDS cost, docs/fleet.md)
 stagger: true                       # spread the vehicles' ticks over the 10 ms period
 output_dir: ""                      # --set output_dir=runs/fleet-x: <ns>/summary.json, fleet_sim.json
 metrics:

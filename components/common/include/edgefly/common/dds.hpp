@@ -73,7 +73,7 @@ class Participant {
   }
 
   const std::string& name() const { return name_; }
-  /// "domain 0, discovery simple, transport default (UDP on 127.0.0.1), security on (file://...)".
+  /// "domain 0, discovery simple, transport default: SHM+UDPv4 (UDP on 127.0.0.1), security on (file://...)".
   const std::string& summary() const { return summary_; }
 
  private:
