@@ -1,7 +1,6 @@
 // Model (Eq. 1, forward Euler) and Ceres residuals: analytic Jacobians against automatic differentiation.
 #include <edgefly/mpc/ceres_dynamics_defect.hpp>
-#include <edgefly/mpc/ceres_input_cost.hpp>
-#include <edgefly/mpc/ceres_input_rate_cost.hpp>
+#include <edgefly/mpc/ceres_input_terms.hpp>
 #include <edgefly/mpc/ceres_state_cost.hpp>
 #include <edgefly/mpc/model.hpp>
 
@@ -46,19 +45,12 @@ struct StateCostFunctor {
     return true;
   }
 };
-struct InputCostFunctor {
-  InputVec ref, sq;
-  template <typename T>
-  bool operator()(const T* u, T* r) const {
-    for (int i = 0; i < kNu; ++i) r[i] = sq[i] * (u[i] - ref[i]);
-    return true;
-  }
-};
-struct InputRateFunctor {
-  InputVec sq;
+struct InputTermsFunctor {
+  InputVec ref, sq_u, sq_du;
   template <typename T>
   bool operator()(const T* u, const T* u_prev, T* r) const {
-    for (int i = 0; i < kNu; ++i) r[i] = sq[i] * (u[i] - u_prev[i]);
+    for (int i = 0; i < kNu; ++i) r[i] = sq_u[i] * (u[i] - ref[i]);
+    for (int i = 0; i < kNu; ++i) r[kNu + i] = sq_du[i] * (u[i] - u_prev[i]);
     return true;
   }
 };
@@ -193,7 +185,7 @@ TEST(MpcCeresResiduals, DynamicsDefectMatchesAutoDiff) {
   }
 }
 
-TEST(MpcCeresResiduals, StateInputAndRateCostsMatchAutoDiff) {
+TEST(MpcCeresResiduals, StateAndInputTermsMatchAutoDiff) {
   Random rnd;
   for (int trial = 0; trial < 50; ++trial) {
     const StateVec ref = rnd.state(), sq = rnd.state().cwiseAbs();
@@ -201,14 +193,11 @@ TEST(MpcCeresResiduals, StateInputAndRateCostsMatchAutoDiff) {
     const ceres::AutoDiffCostFunction<StateCostFunctor, kNx, kNx> sc_ad(new StateCostFunctor{ref, sq});
     expect_same(sc, sc_ad, {Random::v(rnd.state())});
 
-    const InputVec uref = rnd.input(), usq = rnd.input().cwiseAbs();
-    const InputCost ic(&uref, &usq);
-    const ceres::AutoDiffCostFunction<InputCostFunctor, kNu, kNu> ic_ad(new InputCostFunctor{uref, usq});
-    expect_same(ic, ic_ad, {Random::v(rnd.input())});
-
-    const InputRateCost rc(&usq);
-    const ceres::AutoDiffCostFunction<InputRateFunctor, kNu, kNu, kNu> rc_ad(new InputRateFunctor{usq});
-    expect_same(rc, rc_ad, {Random::v(rnd.input()), Random::v(rnd.input())});
+    const InputVec uref = rnd.input(), usq = rnd.input().cwiseAbs(), dusq = rnd.input().cwiseAbs();
+    const InputTerms it(&uref, &usq, &dusq);
+    const ceres::AutoDiffCostFunction<InputTermsFunctor, 2 * kNu, kNu, kNu> it_ad(
+        new InputTermsFunctor{uref, usq, dusq});
+    expect_same(it, it_ad, {Random::v(rnd.input()), Random::v(rnd.input())});
   }
 }
 

@@ -168,5 +168,34 @@ TEST(MpcRiccati, ShiftedWarmStartConvergesInFewIterations) {
   EXPECT_LT(max_first_input_diff(s, exact), 1e-5);
 }
 
+TEST(MpcCeres, GradientToleranceStopSavesTheConfirmingLinearSolve) {
+  // With ceres_gradient_tolerance LM ends after an accepted step whose projected gradient is small,
+  // instead of on the function tolerance, which Ceres tests on the next step (one more linear solve)
+  // and then discards that step. Same closed loop (both warm-started by shifting their own solution):
+  // the plans must be those of the strict setting (1e-12) while settling on a setpoint.
+  const Params p;
+  CeresSolver fast(p), strict(p);
+  strict.set_limits(p.max_iterations, p.ceres_outer_iterations, p.ceres_defect_tolerance, 1e-12);
+  ProblemData d = setpoint_problem(p, hover_state({0, 0, 2}), {0.3, -0.2, 2.1});
+  ASSERT_TRUE(fast.solve(d).usable);
+  ASSERT_TRUE(strict.solve(d).usable);
+  int fast_solves = 0, strict_solves = 0;
+  for (int step = 0; step < 100; ++step) {
+    d.x0 = fast.states()[1];
+    d.u_prev = fast.inputs()[0];
+    fast.shift(1);
+    strict.shift(1);
+    const SolveStats sf = fast.solve(d);
+    const SolveStats ss = strict.solve(d);
+    ASSERT_TRUE(sf.converged && ss.converged) << "step " << step;
+    EXPECT_LT(max_first_input_diff(fast, strict), 1e-9) << "step " << step;
+    EXPECT_LT(sf.max_defect, p.ceres_defect_tolerance) << "step " << step;
+    EXPECT_LE(fast.linear_solves(), strict.linear_solves()) << "step " << step;
+    fast_solves += fast.linear_solves();
+    strict_solves += strict.linear_solves();
+  }
+  EXPECT_LT(fast_solves, strict_solves);  // once settled, 2 linear solves per step instead of 3
+}
+
 }  // namespace
 }  // namespace edgefly::mpc

@@ -1,7 +1,6 @@
 // Ceres multiple-shooting backend with an augmented Lagrangian on the defects. See ceres_solver.hpp.
 #include <edgefly/mpc/ceres_dynamics_defect.hpp>
-#include <edgefly/mpc/ceres_input_cost.hpp>
-#include <edgefly/mpc/ceres_input_rate_cost.hpp>
+#include <edgefly/mpc/ceres_input_terms.hpp>
 #include <edgefly/mpc/ceres_solver.hpp>
 #include <edgefly/mpc/ceres_state_cost.hpp>
 
@@ -30,6 +29,7 @@ CeresSolver::CeresSolver(const Params& p)
       max_iterations_(p.max_iterations),
       outer_iterations_(p.ceres_outer_iterations),
       tolerance_(p.ceres_defect_tolerance),
+      gradient_tolerance_(p.ceres_gradient_tolerance),
       mu_(p.ceres_penalty),
       model_(Model::from(p)),
       x_ref_(idx(n_ + 1), StateVec::Zero()),
@@ -57,8 +57,7 @@ CeresSolver::CeresSolver(const Params& p)
     double* uk = u_[idx(k)].data();
     double* u_before = k == 0 ? u_prev_.data() : u_[idx(k - 1)].data();
     pr.AddResidualBlock(new StateCost(&x_ref_[idx(k + 1)], &sqrt_qx_), nullptr, x_[idx(k + 1)].data());
-    pr.AddResidualBlock(new InputCost(&u_ref_[idx(k)], &sqrt_qu_), nullptr, uk);
-    pr.AddResidualBlock(new InputRateCost(&sqrt_qdu_), nullptr, uk, u_before);
+    pr.AddResidualBlock(new InputTerms(&u_ref_[idx(k)], &sqrt_qu_, &sqrt_qdu_), nullptr, uk, u_before);
     pr.AddResidualBlock(new DynamicsDefect(&model_, dt_s_, &mu_, &lambda_[idx(k)]), nullptr, x_[idx(k)].data(),
                         uk, x_[idx(k + 1)].data());
   }
@@ -142,12 +141,25 @@ SolveStats CeresSolver::solve(const ProblemData& data) {
   options.initial_trust_region_radius = options.max_trust_region_radius;
   options.max_num_iterations = max_iterations_;
   options.function_tolerance = 1e-12;
-  options.gradient_tolerance = 1e-12;
+  // Stop as soon as an accepted step leaves the projected gradient of the augmented-Lagrangian
+  // objective below ceres_gradient_tolerance. Without it the steady step ended on the function
+  // tolerance, which Ceres only tests on the *next* step and then discards that step: a third linear
+  // solve per step that did not change the plan (circle, N = 100: max |gradient| 2.3e-7..2.8e-7 after
+  // the second step, 2 after the first; measured, docs/mpc.md).
+  options.gradient_tolerance = gradient_tolerance_;
   options.parameter_tolerance = 1e-10;
+  // No Jacobi column scaling: the first Solve is Gauss-Newton (radius at its maximum), where the
+  // scaling does not change the step, and it costs a pass over the Jacobian per evaluation (measured:
+  // same plans, defects and iteration counts in both benchmark scenarios at N = 20..200, ~3% faster).
+  // Not changed: the line search Ceres runs along every step of a bounded problem evaluates the
+  // Jacobian at the trial point (CUBIC interpolation); QUADRATIC would skip that (~5% faster) but
+  // changed the saturated transients (N = 20: first-input error max 9.6e-4 -> 3.1, docs/mpc.md).
+  options.jacobi_scaling = false;
   options.num_threads = 1;
   options.logging_type = ceres::SILENT;
   options.minimizer_progress_to_stdout = false;
 
+  linear_solves_ = 0;
   bool usable = true, last_converged = false;
   double defect = 0.0;
   for (int outer = 0; outer < outer_iterations_; ++outer) {
@@ -155,6 +167,7 @@ SolveStats CeresSolver::solve(const ProblemData& data) {
     if (outer > 0) options.initial_trust_region_radius = kDampedTrustRegionRadius;
     ceres::Solve(options, problem_.get(), &summary);
     stats.iterations += summary.num_successful_steps + summary.num_unsuccessful_steps;
+    linear_solves_ += summary.num_linear_solves;
     if (!summary.IsSolutionUsable()) {
       usable = false;
       break;

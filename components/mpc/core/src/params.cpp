@@ -67,6 +67,9 @@ void bind(params::Table& t, Params& p) {
   t.add("solver_options.ceres_penalty", &p.ceres_penalty, "ceres: augmented-Lagrangian penalty mu", 1.0, 1e12);
   t.add("solver_options.ceres_defect_tolerance", &p.ceres_defect_tolerance,
         "ceres: outer loop stops when max |dynamics defect| is below this", 1e-14, 1.0);
+  t.add("solver_options.ceres_gradient_tolerance", &p.ceres_gradient_tolerance,
+        "ceres: LM stops when max |projected gradient| of the augmented-Lagrangian objective is below this",
+        1e-16, 1.0);
 
   t.rule([&p]() -> std::optional<std::string> {
     if (p.thrust_min_mps2 < p.thrust_max_mps2) return std::nullopt;

@@ -1,6 +1,6 @@
 // "ceres" backend: the same optimal control problem as a Ceres multiple-shooting least-squares
 // problem. Parameter blocks x_1..x_N, u_0..u_{N-1} (x_0 and u_{-1} constant blocks); residuals for
-// the state, input and input-rate terms of Eq. 2 and for the dynamics defects as an augmented
+// the state term and the input + input-rate terms of Eq. 2 and for the dynamics defects as an augmented
 // Lagrangian (outer loop updates the multipliers); input bounds through Ceres parameter bounds.
 // The Problem is built once and reused: each solve copies x0 / references into storage the cost
 // functions point to and warm-starts the parameter blocks.
@@ -30,11 +30,16 @@ class CeresSolver final : public Solver {
   const std::vector<StateVec>& states() const override { return x_; }
   const char* name() const override { return "ceres"; }
 
-  /// Overrides limits (e.g. for a hard-converged reference solve).
-  void set_limits(int max_iterations, int outer_iterations, double tolerance) {
+  /// Linear solves (normal-equation factorisations) of the last solve() over all its Solve calls.
+  int linear_solves() const { return linear_solves_; }
+
+  /// Overrides limits (e.g. for a hard-converged reference solve: gradient_tolerance defaults to the
+  /// strict 1e-12, i.e. LM then ends on the function tolerance).
+  void set_limits(int max_iterations, int outer_iterations, double tolerance, double gradient_tolerance = 1e-12) {
     max_iterations_ = max_iterations;
     outer_iterations_ = outer_iterations;
     tolerance_ = tolerance;
+    gradient_tolerance_ = gradient_tolerance;
   }
 
  private:
@@ -45,8 +50,10 @@ class CeresSolver final : public Solver {
   int max_iterations_;
   int outer_iterations_;
   double tolerance_;
+  double gradient_tolerance_;
   double mu_;
   bool seed_hover_ = true;
+  int linear_solves_ = 0;
   // Storage the residuals point to (sized once; never reallocated).
   Model model_;
   StateVec sqrt_qx_ = StateVec::Zero();

@@ -64,6 +64,9 @@ struct Params {
   // 1e8 closes them to ~1e-8 within 1-2 outer iterations; 1e4 leaves 1e-3 after 10.
   double ceres_penalty = 1e8;
   double ceres_defect_tolerance = 1e-6;  // stop the outer loop when max |defect| is below this
+  // LM stops when max |projected gradient| of the augmented-Lagrangian objective is below this
+  // (saves the confirming linear solve in steady tracking; 1e-12 = end on the function tolerance).
+  double ceres_gradient_tolerance = 1e-6;
 };
 
 /// Declares every key of Params in `table` (default = current field value, range, help).
