@@ -39,7 +39,8 @@ void ParticipantOptions::bind(params::Table& t) {
         "'none' = off");
   t.add("dds.interfaces", &interfaces,
         "IPv4 addresses (comma-separated) the UDP transport may use, e.g. 127.0.0.1 to keep DDS on this host; "
-        "empty = env EDGEFLY_DDS_INTERFACES, else every interface");
+        "empty = env EDGEFLY_DDS_INTERFACES, else every interface. A discovery server must then listen on one "
+        "of them (not 0.0.0.0, which announces the host's other addresses)");
   t.add("dds.security_role", &security_role, "identity (certificate) to use from security_dir; empty = component role");
   t.rule([this]() -> std::optional<std::string> {
     if ((discovery == "client" || discovery == "super_client") && discovery_servers.empty() &&

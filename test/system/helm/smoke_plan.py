@@ -87,6 +87,13 @@ def main():
                 else:
                     sys.exit("smoke_plan: %s mounts volume %s of an unsupported type (security must be off)" % (name, m["name"]))
             cmd = list(c.get("command", [])) + list(c.get("args", []))
+            # The same test rule for the discovery servers: listen on the first allowed address instead
+            # of every one (a server on 0.0.0.0 announces the host's other addresses, which clients
+            # restricted to loopback cannot reach).
+            allowed = os.environ.get("EDGEFLY_DDS_INTERFACES", "").split(",")[0].strip()
+            if allowed and cmd[:2] == ["fastdds", "discovery"]:
+                cmd = [allowed if i > 0 and cmd[i - 1] in ("-l", "--ip-address") and a == "0.0.0.0" else a
+                       for i, a in enumerate(cmd)]
             args += ["--entrypoint", cmd[0], c["image"]] + cmd[1:]
             if is_test:
                 tests += 1
