@@ -538,7 +538,12 @@ def fly_single(suite):
     f.signal("mpc", signal.SIGKILL, "kill -9 mpc")
     f.wait_for("mpc restarted", lambda: f.restarts.get("mpc", 0) >= 1, 10)
     f.sleep_until(base + 17.0)
-    f.data["before"] = {"relay": scrape_list(METRICS["relay"]), "mpc": scrape_list(METRICS["mpc"])}
+    # Scrape order makes "relay accepted <= MPC solves" exact: the MPC's window opens before the
+    # relay's and closes after it, so every genuine command the relay counts was solved inside the
+    # MPC's window (the other order let one command at the boundary count in one window only:
+    # 690 accepted vs 689 solves in one CI run, with every rogue command rejected).
+    before_mpc = scrape_list(METRICS["mpc"])
+    f.data["before"] = {"relay": scrape_list(METRICS["relay"]), "mpc": before_mpc}
     f.data["rogue_report"] = os.path.join(f.run_dir, "rogue.json")
     f.spawn("rogue", ["edgefly-rogue", "--set", "rate_hz=1000", "--set", "impersonate=mpc-a",
                       "--set", f"report={f.data['rogue_report']}", "--set", f"warmup_s={ROGUE_WARMUP_S}",
@@ -546,7 +551,8 @@ def fly_single(suite):
     f.extra["rogue"].wait(timeout=ROGUE_S + 20)
     f.event("rogue done")
     time.sleep(0.5)
-    f.data["after"] = {"relay": scrape_list(METRICS["relay"]), "mpc": scrape_list(METRICS["mpc"])}
+    after_relay = scrape_list(METRICS["relay"])
+    f.data["after"] = {"relay": after_relay, "mpc": scrape_list(METRICS["mpc"])}
     f.data["restarts_after_rogue"] = f.restarts.get("mpc", 0)
     return f
 
