@@ -203,5 +203,16 @@ TEST(UrdfLoader, TextThatIsNotUtf8IsRefusedBeforeParsing) {
   EXPECT_NE(load_error(std::string("<robot\0>", 8)).find("NUL"), std::string::npos);
 }
 
+// urdfdom 3.0 hands error messages that quote the file to console_bridge as a printf format: a "%n"
+// in a bad value crashed it (test/fuzz/regressions/urdf_loader). '%' is refused before parsing.
+TEST(UrdfLoader, PercentSignIsRefusedBeforeParsing) {
+  std::string bad = read("firefly.urdf");
+  const auto at = bad.find("<mass value=\"") + 13;
+  bad.insert(at, "%n%s");
+  const std::string e = load_error(bad);
+  EXPECT_NE(e.find("byte " + std::to_string(at)), std::string::npos) << e;
+  EXPECT_NE(e.find("'%'"), std::string::npos) << e;
+}
+
 }  // namespace
 }  // namespace edgefly::vehicle

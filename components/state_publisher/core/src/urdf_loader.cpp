@@ -276,7 +276,10 @@ namespace {
 
 // urdfdom parses with TinyXML 2.6, which walks past the end of the buffer on a truncated multi-byte
 // UTF-8 sequence (found by test/fuzz). Text that is not strict UTF-8, or holds a NUL, is refused
-// here, naming the byte and line, before it reaches that parser.
+// here, naming the byte and line, before it reaches that parser. So is '%': urdfdom 3.0 passes error
+// messages that quote the file's text to console_bridge as a printf format, and a "%n" in a bad
+// value crashed it (found by test/fuzz). A quote gone missing moves comment text into a value, so
+// '%' is refused in comments as well.
 void check_text(const std::string& xml, const std::string& source) {
   std::size_t line = 1;
   for (std::size_t i = 0; i < xml.size();) {
@@ -286,6 +289,11 @@ void check_text(const std::string& xml, const std::string& source) {
     if (c == 0) {
       throw UrdfError(source + ": byte " + std::to_string(i) + " (line " + std::to_string(line) +
                       ") is a NUL character (a URDF is UTF-8 text; check the file is not binary or truncated)");
+    }
+    if (c == '%') {
+      throw UrdfError(source + ": byte " + std::to_string(i) + " (line " + std::to_string(line) +
+                      ") is a '%': urdfdom reports bad values with the file's text as a printf format, so edgefly "
+                      "refuses '%' anywhere in a URDF (comments included); write 'percent' instead");
     }
     if (c < 0x80) {
       line += c == '\n' ? 1 : 0;
