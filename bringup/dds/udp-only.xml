@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- UDPv4 only: for containers or pods that do not share /dev/shm (no ipc: host), where Fast DDS
      would otherwise pick shared memory between participants of one host and deliver nothing; and
-     the default of the on-host launch files, where it measured a lower median latency than shared
+     the default of the on-host launch files, where it measured a ~7 % lower median latency than shared
      memory (docs/results.md). -->
 <profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <transport_descriptors>

@@ -10,8 +10,8 @@ vars:
   DS_PORT: "11811"
   CFG: ${LAUNCH_DIR}/../uav1
   MPC_EXTRA: "solver=riccati"
-  # DDS transports (bringup/dds/): udp-only.xml (default: UDPv4 on loopback had the lower median
-  # latency, docs/results.md) or profiles.xml (shared memory + UDPv4).
+  # DDS transports (bringup/dds/): udp-only.xml (default: ~7 % lower median latency than shared
+  # memory on loopback in eight alternating flights, p99 no better; docs/results.md) or profiles.xml.
   DDS_PROFILE: udp-only.xml
 env:
   ROS_DISCOVERY_SERVER: "127.0.0.1:${DS_PORT}"

@@ -75,8 +75,8 @@ std::vector<std::string> interface_list(const ParticipantOptions& o) {
   return out;
 }
 
-void apply_transport(const ParticipantOptions& o, fdds::DomainParticipantQos& qos) {
-  const auto interfaces = interface_list(o);
+void apply_transport(const ParticipantOptions& o, const std::vector<std::string>& interfaces,
+                     fdds::DomainParticipantQos& qos) {
   auto udp = [&] {
     auto d = std::make_shared<rtps::UDPv4TransportDescriptor>();
     d->interfaceWhiteList = interfaces;
@@ -181,7 +181,8 @@ Participant::Participant(const ParticipantOptions& options, const std::string& n
   fdds::DomainParticipantQos qos;
   factory->get_default_participant_qos(qos);
   qos.name(name);
-  apply_transport(options, qos);
+  const auto interfaces = interface_list(options);
+  apply_transport(options, interfaces, qos);
   apply_discovery(options, qos);
   apply_security(options, name, qos);
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain_id), qos);
@@ -199,7 +200,7 @@ Participant::Participant(const ParticipantOptions& options, const std::string& n
   for (const auto& p : qos.properties().properties())
     if (p.name() == "dds.sec.auth.builtin.PKI-DH.identity_certificate") sec = "on (" + p.value() + ")";
   std::string ifs, transports = qos.transport().use_builtin_transports ? "SHM+UDPv4 (builtin)" : "";
-  for (const auto& a : interface_list(options)) ifs += (ifs.empty() ? "" : ",") + a;
+  for (const auto& a : interfaces) ifs += (ifs.empty() ? "" : ",") + a;
   for (const auto& d : qos.transport().user_transports) {
     const char* kind = dynamic_cast<rtps::SharedMemTransportDescriptor*>(d.get()) ? "SHM"
                        : dynamic_cast<rtps::UDPv4TransportDescriptor*>(d.get()) ? "UDPv4"

@@ -4,6 +4,7 @@
 #include "edgefly/common/app.hpp"
 #include "edgefly/common/clock.hpp"
 #include "edgefly/link_emulator/link_model.hpp"
+#include "edgefly/recorder/stats.hpp"
 
 #include <edgefly/msg/LoopTimingPubSubTypes.h>
 #include <edgefly/msg/MpcCommandPubSubTypes.h>
@@ -20,9 +21,9 @@
 #include <functional>
 #include <mutex>
 #include <string>
-#include <vector>
 #include <queue>
 #include <thread>
+#include <vector>
 
 namespace edgefly::link_emulator {
 namespace {
@@ -63,13 +64,16 @@ struct Config {
 class Scheduler {
  public:
   Scheduler(metrics::Histogram& lateness_us) : lateness_us_(lateness_us), thread_([this] { loop(); }) {}
-  ~Scheduler() {
+  ~Scheduler() { stop(); }
+  /// Ends the delivery thread (pending samples are dropped); idempotent. Call before the forwarders
+  /// whose writers the queued items use are destroyed.
+  void stop() {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       stop_ = true;
     }
     cv_.notify_all();
-    thread_.join();
+    if (thread_.joinable()) thread_.join();
   }
   void push(TimeNs deliver_ns, std::function<void()> send) {
     {
@@ -124,61 +128,74 @@ class Scheduler {
   std::thread thread_;
 };
 
-/// The delays the link really imposed on one topic's samples (scheduled delivery minus arrival at the
-/// emulator): with preserve_order a sample also waits for earlier ones of its direction, so the mean
-/// exceeds the configured delay when samples are denser than the jitter. Bounded like the lateness.
-struct RealizedDelays {
-  std::mutex mutex;
-  std::vector<double> ms;
-  void add(double d_ms) {
-    std::lock_guard<std::mutex> lock(mutex);
-    if (ms.size() < 2'000'000) ms.push_back(d_ms);
-  }
-  nlohmann::json summary() {
-    std::lock_guard<std::mutex> lock(mutex);
-    if (ms.empty()) return {{"count", 0}};
-    std::vector<double> v = ms;
-    std::sort(v.begin(), v.end());
-    double sum = 0.0;
-    for (double d : v) sum += d;
-    return {{"count", v.size()}, {"mean_ms", sum / static_cast<double>(v.size())}, {"median_ms", v[v.size() / 2]},
-            {"p99_ms", v[std::min(v.size() - 1, v.size() * 99 / 100)]}};
-  }
+/// One direction of the link: its model, the scheduler that delivers its samples, its counters.
+struct Direction {
+  Direction(const char* dir_name, const DirectionParams& params, int seed, metrics::Registry& m)
+      : name(dir_name),
+        link(params, seed),
+        scheduler(m.histogram("edgefly_link_lateness_us", "delivery later than scheduled",
+                              {10, 20, 50, 100, 200, 500, 1000, 2000, 5000}, label())),
+        lost(m.counter("edgefly_link_lost_total", "samples dropped by the emulated link", label())),
+        passed(m.counter("edgefly_link_forwarded_total", "samples forwarded", label())) {}
+  std::string label() const { return "dir=\"" + std::string(name) + "\""; }
+  const char* name;  // "up" (robot -> edge) or "down"
+  LinkModel link;
+  std::mutex link_mutex;
+  Scheduler scheduler;
+  metrics::Counter& lost;
+  metrics::Counter& passed;
 };
 
 struct Forwarder {
-  explicit Forwarder(std::string topic_name, std::string direction)
-      : name(std::move(topic_name)), dir(std::move(direction)) {}
+  Forwarder(std::string topic_name, const Direction& direction) : name(std::move(topic_name)), dir(direction) {}
   virtual ~Forwarder() = default;
-  std::string name, dir;
-  RealizedDelays realized;
+  /// The delays the link really imposed on this topic's samples [ms] (scheduled delivery minus
+  /// arrival at the emulator): with preserve_order a sample also waits for earlier ones of its
+  /// direction, so the mean exceeds the configured delay when samples are denser than the jitter.
+  std::vector<double> realized_ms() {
+    std::lock_guard<std::mutex> lock(mutex);
+    return realized;
+  }
+  const std::string name;
+  const Direction& dir;
+
+ protected:
+  std::mutex mutex;
+  std::vector<double> realized;  // bounded like the scheduler's lateness samples
 };
 
 template <class Msg, class PubSub>
 struct TypedForwarder : Forwarder {
-  TypedForwarder(dds::Participant& from, dds::Participant& to, const std::string& topic, const dds::Qos& qos,
-                 LinkModel& link, std::mutex& link_mutex, Scheduler& scheduler, TimeNs start_ns,
-                 metrics::Counter& lost, metrics::Counter& passed, const std::string& name, const std::string& dir)
-      : Forwarder(name, dir),
-        writer(to, topic, qos),
-        reader(from, topic, qos, [&, start_ns](const Msg& m, const dds::SampleMeta&) {
+  /// Forwards topic `name` (of this vehicle's namespace) from one domain to the other through `d`.
+  TypedForwarder(app::Context& ctx, dds::Participant& from, dds::Participant& to, const std::string& name,
+                 const dds::Qos& qos, Direction& d, TimeNs start_ns)
+      : Forwarder(name, d),
+        writer(to, ctx.topic(name), qos),
+        reader(from, ctx.topic(name), qos, [this, &d, start_ns](const Msg& m, const dds::SampleMeta&) {
           const TimeNs now = now_mono_ns();
           std::optional<TimeNs> at;
           {
-            std::lock_guard<std::mutex> lock(link_mutex);
-            at = link.schedule(now, ns_to_s(now - start_ns));
+            std::lock_guard<std::mutex> lock(d.link_mutex);
+            at = d.link.schedule(now, ns_to_s(now - start_ns));
           }
           if (!at) {
-            lost.inc();
+            d.lost.inc();
             return;
           }
-          passed.inc();
-          realized.add(ns_to_s(*at - now) * 1e3);
-          scheduler.push(*at, [this, copy = m]() { writer.write(copy); });
+          d.passed.inc();
+          {
+            std::lock_guard<std::mutex> lock(mutex);
+            if (realized.size() < 2'000'000) realized.push_back(ns_to_s(*at - now) * 1e3);
+          }
+          d.scheduler.push(*at, [this, copy = m]() { writer.write(copy); });
         }) {}
   dds::Writer<Msg, PubSub> writer;
   dds::Reader<Msg, PubSub> reader;
 };
+
+nlohmann::json to_json(const recorder::Stats& s) {
+  return {{"count", s.count}, {"mean_ms", s.mean}, {"median_ms", s.median}, {"p99_ms", s.p99}, {"max_ms", s.max}};
+}
 
 void run(app::Context& ctx, const Config& config) {
   dds::ParticipantOptions robot_opts = ctx.options().dds, edge_opts = ctx.options().dds;
@@ -187,53 +204,43 @@ void run(app::Context& ctx, const Config& config) {
   dds::Participant robot(robot_opts, "link_emulator_robot");
   dds::Participant edge(edge_opts, "link_emulator_edge");
   const TimeNs start = now_mono_ns();
-  LinkModel up(config.uplink, config.seed), down(config.downlink, config.seed + 1);
-  std::mutex up_mutex, down_mutex;
-  auto& m = ctx.metrics();
-  const std::vector<double> bounds{10, 20, 50, 100, 200, 500, 1000, 2000, 5000};
-  Scheduler up_sched(m.histogram("edgefly_link_lateness_us", "delivery later than scheduled", bounds, "dir=\"up\""));
-  Scheduler down_sched(m.histogram("edgefly_link_lateness_us", "delivery later than scheduled", bounds, "dir=\"down\""));
-  auto& up_lost = m.counter("edgefly_link_lost_total", "samples dropped by the emulated link", "dir=\"up\"");
-  auto& up_pass = m.counter("edgefly_link_forwarded_total", "samples forwarded", "dir=\"up\"");
-  auto& dn_lost = m.counter("edgefly_link_lost_total", "samples dropped by the emulated link", "dir=\"down\"");
-  auto& dn_pass = m.counter("edgefly_link_forwarded_total", "samples forwarded", "dir=\"down\"");
+  Direction up("up", config.uplink, config.seed, ctx.metrics()), down("down", config.downlink, config.seed + 1, ctx.metrics());
 
   std::vector<std::unique_ptr<Forwarder>> fw;
   fw.push_back(std::make_unique<TypedForwarder<nav_msgs::msg::Odometry, nav_msgs::msg::OdometryPubSubType>>(
-      robot, edge, ctx.topic("odometry"), dds::Qos::state(), up, up_mutex, up_sched, start, up_lost, up_pass, "odometry", "up"));
+      ctx, robot, edge, "odometry", dds::Qos::state(), up, start));
   fw.push_back(std::make_unique<TypedForwarder<trajectory_msgs::msg::MultiDOFJointTrajectory,
                                                trajectory_msgs::msg::MultiDOFJointTrajectoryPubSubType>>(
-      robot, edge, ctx.topic("reference"), dds::Qos::state(), up, up_mutex, up_sched, start, up_lost, up_pass, "reference", "up"));
+      ctx, robot, edge, "reference", dds::Qos::state(), up, start));
   fw.push_back(std::make_unique<TypedForwarder<edgefly::msg::LoopTiming, edgefly::msg::LoopTimingPubSubType>>(
-      robot, edge, ctx.topic("relay/loop_timing"), dds::Qos::stream(50), up, up_mutex, up_sched, start, up_lost, up_pass, "relay/loop_timing", "up"));
+      ctx, robot, edge, "relay/loop_timing", dds::Qos::stream(50), up, start));
   fw.push_back(std::make_unique<TypedForwarder<edgefly::msg::MpcCommand, edgefly::msg::MpcCommandPubSubType>>(
-      edge, robot, ctx.topic("mpc/command"), dds::Qos::command(), down, down_mutex, down_sched, start, dn_lost, dn_pass, "mpc/command", "down"));
+      ctx, edge, robot, "mpc/command", dds::Qos::command(), down, start));
   fw.push_back(std::make_unique<TypedForwarder<edgefly::msg::MpcDiagnostics, edgefly::msg::MpcDiagnosticsPubSubType>>(
-      edge, robot, ctx.topic("mpc/diagnostics"), dds::Qos::stream(50), down, down_mutex, down_sched, start, dn_lost,
-      dn_pass, "mpc/diagnostics", "down"));
+      ctx, edge, robot, "mpc/diagnostics", dds::Qos::stream(50), down, start));
   ctx.serve_http([] { return metrics::Health{}; });
   ctx.log().info("link up: robot domain {} <-> edge domain {}; up {} ms ± {} ({}), loss {} %; down {} ms ± {} ({}), loss {} %",
                  config.robot_domain_id, config.edge_domain_id, config.uplink.delay_ms, config.uplink.jitter_ms,
                  config.uplink.distribution, config.uplink.loss_pct, config.downlink.delay_ms,
                  config.downlink.jitter_ms, config.downlink.distribution, config.downlink.loss_pct);
   ctx.wait_for_shutdown();
-  for (auto* s : {&up_sched, &down_sched}) {
-    auto v = s->lateness_samples_us();
-    std::sort(v.begin(), v.end());
-    if (v.empty()) continue;
-    ctx.log().info("{}: {} samples, lateness median {:.0f} us, p99 {:.0f} us, max {:.0f} us (the emulator's own added latency)",
-                   s == &up_sched ? "uplink" : "downlink", v.size(), v[v.size() / 2],
-                   v[std::min(v.size() - 1, v.size() * 99 / 100)], v.back());
+  // The queued items write through the forwarders: stop delivering before those are destroyed.
+  up.scheduler.stop();
+  down.scheduler.stop();
+  for (auto* d : {&up, &down}) {
+    const auto late = recorder::summarize(d->scheduler.lateness_samples_us());
+    if (late.count == 0) continue;
+    ctx.log().info("{}link: {} samples, lateness median {:.0f} us, p99 {:.0f} us, max {:.0f} us (the emulator's own added latency)",
+                   d->name, late.count, late.median, late.p99, late.max);
   }
   nlohmann::json out = {{"uplink", {{"configured_delay_ms", config.uplink.delay_ms}}},
                         {"downlink", {{"configured_delay_ms", config.downlink.delay_ms}}}};
   for (auto& f : fw) {
-    const auto sum = f->realized.summary();
-    out[f->dir == "up" ? "uplink" : "downlink"]["topics"][f->name] = sum;
-    if (sum.contains("mean_ms"))
-      ctx.log().info("{} {}: realized link delay mean {:.2f} ms, median {:.2f}, p99 {:.2f} ({} samples)", f->dir, f->name,
-                     sum["mean_ms"].get<double>(), sum["median_ms"].get<double>(), sum["p99_ms"].get<double>(),
-                     sum["count"].get<std::size_t>());
+    const auto realized = recorder::summarize(f->realized_ms());
+    out[std::string(f->dir.name) + "link"]["topics"][f->name] = to_json(realized);
+    if (realized.count > 0)
+      ctx.log().info("{} {}: realized link delay mean {:.2f} ms, median {:.2f}, p99 {:.2f} ({} samples)", f->dir.name,
+                     f->name, realized.mean, realized.median, realized.p99, realized.count);
   }
   if (!config.output_json.empty()) {
     const std::filesystem::path path(config.output_json);
@@ -245,8 +252,8 @@ void run(app::Context& ctx, const Config& config) {
     else
       ctx.log().error("output_json: cannot write {} (is the folder writable?)", config.output_json);
   }
-  ctx.log().info("lost: up {} of {}, down {} of {}", up_lost.value(), up_lost.value() + up_pass.value(), dn_lost.value(),
-                 dn_lost.value() + dn_pass.value());
+  ctx.log().info("lost: up {} of {}, down {} of {}", up.lost.value(), up.lost.value() + up.passed.value(),
+                 down.lost.value(), down.lost.value() + down.passed.value());
 }
 
 }  // namespace

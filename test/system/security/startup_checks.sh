@@ -9,10 +9,12 @@ domain=66
 # variant NAME: a copy of the valid PKI to break
 variant() { rm -rf "$work/$1"; cp -r "$pki" "$work/$1"; echo "$work/$1"; }
 # expect NAME CODE TEXT DIR [ARGS...]: edgefly-sec-rogue (role mpc) exits CODE and prints TEXT
+# (run through RUN_AS, e.g. setpriv to another uid; empty = as this user)
+RUN_AS=()
 expect() {
   local name="$1" code="$2" text="$3" dir="$4"; shift 4
   local rc=0
-  timeout 30 edgefly-sec-rogue --domain-id $domain --set dds.discovery=simple --set dds.security_dir="$dir" \
+  timeout 30 "${RUN_AS[@]}" edgefly-sec-rogue --domain-id $domain --set dds.discovery=simple --set dds.security_dir="$dir" \
     --set dds.security_role=mpc --duration 1 "$@" > "$work/$name.out" 2>&1 || rc=$?
   if [ "$rc" != "$code" ] || ! grep -qF -- "$text" "$work/$name.out"; then
     cat "$work/$name.out" >&2
@@ -62,6 +64,18 @@ cp "$pki/other_ca/mpc_permissions.smime" "$d/mpc_permissions.smime"
 expect permissions_other_signer 2 "signature does not verify with the permissions CA" "$d"
 
 expect missing_role 2 "identities in" "$pki" --set dds.security_role=nobody
+
+# Material another user owns (keys mode 600), as in a container that runs as uid 10001 on a PKI made
+# without --owner: the start-up check names the uid and the fix. Needs root to switch users.
+if [ "$(id -u)" -eq 0 ] && command -v setpriv > /dev/null; then
+  d=$(variant unreadable)
+  chmod o+x "$work"
+  RUN_AS=(setpriv --reuid=10001 --regid=10001 --clear-groups)
+  expect unreadable_key 2 "exists but this process (uid 10001) cannot read it" "$d"
+  RUN_AS=()
+else
+  echo "  note unreadable_key not checked: needs root and setpriv to run as another uid"
+fi
 
 # A non-file:// URI from an XML profile (security properties in FASTRTPS_DEFAULT_PROFILES_FILE).
 cat > "$work/profile.xml" <<XML
