@@ -3,6 +3,8 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 
+#include <pthread.h>
+
 #include <csignal>
 #include <condition_variable>
 #include <iostream>
@@ -16,14 +18,21 @@ std::atomic<bool> g_stop{false};
 std::mutex g_mutex;
 std::condition_variable g_cv;
 
-void on_signal(int) { g_stop.store(true); }
-
-// Signal handlers may not touch mutexes; a watcher thread turns the flag into a notification.
+// SIGINT and SIGTERM are blocked before the first thread starts (every later thread, the DDS ones
+// too, inherits the mask), and one thread takes them with sigwait: no handler, no polling.
 void start_signal_watcher() {
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-  std::thread([] {
-    while (!g_stop.load()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  std::thread([set] {
+    int sig = 0;
+    sigwait(&set, &sig);
+    {
+      std::lock_guard<std::mutex> lock(g_mutex);
+      g_stop.store(true);
+    }
     g_cv.notify_all();
   }).detach();
 }
@@ -83,7 +92,10 @@ void Context::wait_for_shutdown() const {
 }
 
 void Context::request_shutdown() {
-  g_stop.store(true);
+  {
+    std::lock_guard<std::mutex> lock(g_mutex);  // a waiter between its check and its wait sees it
+    g_stop.store(true);
+  }
   g_cv.notify_all();
 }
 

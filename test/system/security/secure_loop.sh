@@ -10,8 +10,11 @@
 #   secure_loop.sh capture     tcpdump of the UDP traffic (--transport udp: shared memory is not on
 #                              the wire): the MPC's controller_id marker and the topic names
 #                              (rt/uav1/...) never appear in plaintext. Control first: without security the marker is in the capture.
-#   secure_loop.sh overhead    the circle without and with security back to back (default transports):
-#                              RTT and CPU of both; RTT median with security <= 2x without.
+#   secure_loop.sh overhead    the circle without and with security in SEC_PAIRS back-to-back pairs
+#                              (default 3; default transports): RTT and CPU of each flight; the median
+#                              of the per-pair RTT-median ratios <= SEC_RATIO_MAX (default 2.0, the
+#                              issue's target; ctest runs it as a regression guard with 3.0, and
+#                              scripts/bench-security is the benchmark that judges the 2x target).
 source "$(dirname "$0")/lib.sh"
 mode="${1:?usage: secure_loop.sh circle|intruders|capture|overhead}"
 duration="${SEC_DURATION:-25}"
@@ -120,31 +123,44 @@ case "$mode" in
     ;;
 
   overhead)
+    # PAIRS back-to-back pairs (plain, then secure) on the same host minutes; the verdict is the
+    # median of the per-pair ratios, so one pair caught by a burst of host load does not decide it.
+    pairs="${SEC_PAIRS:-3}" ratio_max="${SEC_RATIO_MAX:-2.0}"
     pki=$(make_pki)
-    secure_flight "$run-plain" "$duration" SECURITY_DIR=none DOMAIN=65 P_BASE=93
-    secure_flight "$run-secure" "$duration" SECURITY_DIR="$pki" DOMAIN=65 P_BASE=93
-    check_flight "$run-secure"
+    runs=()
+    for ((i = 1; i <= pairs; i++)); do
+      echo "overhead: pair $i of $pairs ($duration s without, then $duration s with security) ..."
+      secure_flight "$run-plain$i" "$duration" SECURITY_DIR=none DOMAIN=65 P_BASE=93
+      secure_flight "$run-secure$i" "$duration" SECURITY_DIR="$pki" DOMAIN=65 P_BASE=93
+      check_flight "$run-secure$i"
+      runs+=("$run-plain$i" "$run-secure$i")
+    done
     out="runs/$run-overhead.json"
-    python3 - "$run-plain" "$run-secure" "$out" <<'PY'
-import json, sys
-plain, secure, out = sys.argv[1:]
-rows = {}
-for label, run in (("plain", plain), ("secure", secure)):
+    python3 - "$out" "$ratio_max" "${runs[@]}" <<'PY'
+import json, statistics, sys
+out, ratio_max, runs = sys.argv[1], float(sys.argv[2]), sys.argv[3:]
+def row(run):
     s = json.load(open(f"runs/{run}/summary.json"))
     r = s["timing"]["rtt_ms"]
     cpu = {k: round(v["total_pct"], 1) for k, v in s["cpu"].items() if isinstance(v, dict)}
-    rows[label] = {"run": run, "rtt_median_ms": r["median"], "rtt_p99_ms": r["p99"], "rms_error_m": s["tracking"]["rms_error_after_ramp_m"], "cpu_pct": cpu}
-ratio = rows["secure"]["rtt_median_ms"] / rows["plain"]["rtt_median_ms"]
-rows["rtt_median_ratio"] = ratio
-json.dump(rows, open(out, "w"), indent=1)
-print("| | RTT median [ms] | RTT p99 [ms] | RMS err [m] | CPU % mpc / relay / vehicle / host |")
-print("|---|---|---|---|---|")
-for label in ("plain", "secure"):
-    x = rows[label]; c = x["cpu_pct"]
-    print(f"| {label} | {x['rtt_median_ms']:.2f} | {x['rtt_p99_ms']:.2f} | {x['rms_error_m']:.4f} | "
-          f"{c.get('edgefly-mpc')} / {c.get('edgefly-command-relay')} / {c.get('edgefly-state-publisher')} / {c.get('host')} |")
-print(f"RTT median ratio secure/plain: {ratio:.2f} (target <= 2); written to {out}")
-sys.exit(0 if ratio <= 2.0 else 1)
+    return {"run": run, "rtt_median_ms": r["median"], "rtt_p99_ms": r["p99"],
+            "rms_error_m": s["tracking"]["rms_error_after_ramp_m"], "cpu_pct": cpu}
+pairs = [(row(runs[i]), row(runs[i + 1])) for i in range(0, len(runs), 2)]
+ratios = [sec["rtt_median_ms"] / plain["rtt_median_ms"] for plain, sec in pairs]
+ratio = statistics.median(ratios)
+json.dump({"pairs": [{"plain": p, "secure": s, "rtt_median_ratio": r} for (p, s), r in zip(pairs, ratios)],
+           "rtt_median_ratio": ratio, "ratio_max": ratio_max}, open(out, "w"), indent=1)
+print("| pair | security | RTT median [ms] | RTT p99 [ms] | RMS err [m] | CPU % mpc / relay / vehicle | ratio |")
+print("|---|---|---|---|---|---|---|")
+for n, ((plain, sec), r) in enumerate(zip(pairs, ratios), 1):
+    for label, x in (("off", plain), ("on", sec)):
+        c = x["cpu_pct"]
+        print(f"| {n} | {label} | {x['rtt_median_ms']:.2f} | {x['rtt_p99_ms']:.2f} | {x['rms_error_m']:.4f} | "
+              f"{c.get('edgefly-mpc')} / {c.get('edgefly-command-relay')} / {c.get('edgefly-state-publisher')} | "
+              f"{f'{r:.2f}' if label == 'on' else ''} |")
+print(f"RTT median ratio secure/plain, median of {len(ratios)} pairs: {ratio:.2f} "
+      f"(per pair {', '.join(f'{r:.2f}' for r in ratios)}; bound <= {ratio_max:g}); written to {out}")
+sys.exit(0 if ratio <= ratio_max else 1)
 PY
     ;;
   *) echo "secure_loop.sh: unknown mode '$mode'" >&2; exit 2 ;;
