@@ -20,6 +20,21 @@ case "$mode" in
       --var TRAJECTORY=circle --var DURATION=28 --var RUN_NAME="$run" --var DS_PORT=11911
     python3 test/tools/check_run.py "runs/$run" --rms-max 0.10 --chain-min 0.99 --rtt-p99-max 20 \
       --final-state NOMINAL --states-exclude FALLBACK,LAND
+    # Diagnostics are decimated (diagnostics_every 10) unless a solve is not OK or an input was
+    # rejected; their cumulative solve counter still accounts for every command that flew.
+    python3 - "runs/$run" <<'PY'
+import csv, json, sys
+run = sys.argv[1]
+cmds = list(csv.DictReader(open(f"{run}/command.csv")))
+diags = list(csv.DictReader(open(f"{run}/mpc_diagnostics.csv")))
+solves = json.load(open(f"{run}/summary.json"))["mpc"]["solves"]
+events = sum(1 for r in diags if r["status"] != "0")
+ok = len(cmds) > 1000 and len(diags) <= len(cmds) / 8 + events + 5 and len(diags) >= len(cmds) / 12 \
+     and abs(solves - len(cmds)) <= 0.02 * len(cmds) + 10
+print(f"  {'ok  ' if ok else 'FAIL'} {len(diags)} diagnostics samples ({events} not OK) for {len(cmds)} commands; "
+      f"solves from their counters: {solves}")
+sys.exit(0 if ok else 1)
+PY
     ;;
   failsafe)
     # fallback 3 s, then LAND at 0.5 m/s from 2 m: ~4 s more; 10 s of hover before the fault.

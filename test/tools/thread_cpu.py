@@ -8,7 +8,7 @@ Waits (up to 60 s) for a process whose comm is NAME, lets it settle, then sample
 utime/stime (/proc/PID/task/TID/stat) and voluntary context switches (= wake-ups) over the window.
 Prints one row per thread, busiest first, in % of one core. Fast DDS does not name its threads, so
 tell them apart by their wake-up rate (e.g. the 100 Hz solve loop, the receive thread: one wake-up
-per sample received, the signal watcher: 50/s).
+per sample received).
 """
 import argparse
 import os

@@ -97,7 +97,9 @@ void run(app::Context& ctx, const Config& config) {
       p, ctx.topic("relay/loop_timing"), dds::Qos::stream(50));
   edgefly::msg::LoopTiming timing_msg;
 
-  dds::Qos cq = dds::Qos::command();
+  // Best-effort, or reliable under hot standby: the same choice as the MPC's writer (a reliable
+  // reader does not match a best-effort writer; the no-writer warning below names the key).
+  dds::Qos cq = config.exclusive_ownership ? dds::Qos::command_standby() : dds::Qos::command();
   if (config.exclusive_ownership) {
     cq.exclusive_ownership = true;
     cq.deadline_s = config.command_deadline_s;
@@ -216,15 +218,16 @@ void run(app::Context& ctx, const Config& config) {
     }
     convert::to_msg(cmd, out);
     out_writer.write(out);
-    // A QoS mismatch (DEADLINE, ownership kind) fails silently in DDS: say so once.
+    // A QoS mismatch (DEADLINE, ownership kind, reliability) fails silently in DDS: say so once.
     const int writers = cmd_reader.matched();
     m_writers_matched.set(writers);
     if (writers > 0) {
       unmatched_since_ns = now_mono_ns();
       warned_unmatched = false;
     } else if (!warned_unmatched && ns_to_s(now_mono_ns() - unmatched_since_ns) > config.no_writer_warn_s) {
-      ctx.log().warn("no MPC command writer matched on {} for {:.0f} s (is the MPC running; with exclusive_ownership, "
-                     "do both sides set it and is the MPC's command_deadline_s <= {} s?)",
+      ctx.log().warn("no MPC command writer matched on {} for {:.0f} s (is the MPC running? exclusive_ownership must "
+                     "be the same on both sides: it also makes the topic reliable; with it, the MPC's "
+                     "command_deadline_s must be <= {} s)",
                      ctx.topic("mpc/command"), config.no_writer_warn_s, config.command_deadline_s);
       warned_unmatched = true;
     }

@@ -49,6 +49,10 @@ void NodeConfig::bind(params::Table& t) {
     return std::nullopt;
   });
   t.add("health_timeout_s", &health_timeout_s, "/healthz fails if odometry arrives but no solve happened for this long", 0.05, 60.0);
+  t.add("diagnostics_every", &diagnostics_every,
+        "publish mpc/diagnostics on every K-th solve and at once on a solve that is not OK or after a rejected input "
+        "(1 = every solve; the command itself carries status, iterations and cost)",
+        1, 1000);
 }
 
 namespace {
@@ -135,7 +139,7 @@ struct MpcNode::Impl {
     diag_msg.backend(config.mpc.solver);
 
     auto& p = ctx.participant();
-    dds::Qos cq = dds::Qos::command();
+    dds::Qos cq = config.exclusive_ownership ? dds::Qos::command_standby() : dds::Qos::command();
     if (config.exclusive_ownership) {
       cq.exclusive_ownership = true;
       cq.ownership_strength = config.ownership_strength;
@@ -252,6 +256,13 @@ struct MpcNode::Impl {
       std::lock_guard<std::mutex> lock(mutex);
       rejected = {rej_nonfinite, rej_stale, rej_order, ref_rejected};
     }
+    // Every K-th solve, and at once when something is wrong: a solve that is not OK, or an input
+    // rejected since the last diagnostics sample (the counters are cumulative, so nothing is lost).
+    const bool news = r.status != Status::kOk || rejected.odom_nonfinite != diag_msg.odom_rejected_nonfinite() ||
+                      rejected.odom_stale != diag_msg.odom_rejected_stale() ||
+                      rejected.odom_order != diag_msg.odom_rejected_order() ||
+                      rejected.reference != diag_msg.ref_rejected();
+    if (!news && solves % static_cast<std::uint64_t>(config.diagnostics_every) != 0) return;
     fill_diagnostics(r, seq, send, config.mpc.horizon_steps, solves, failures, rejected, diag_msg);
     diag_writer->write(diag_msg);
   }

@@ -33,6 +33,8 @@ struct NodeConfig {
   double odom_max_position_m = 1e4;  // |x|,|y|,|z| beyond this: implausible odometry, rejected
   double odom_max_speed_mps = 100.0; // |v_W| beyond this: implausible odometry, rejected
   double health_timeout_s = 1.0;     // unhealthy if inputs arrive but no solve for this long
+  int diagnostics_every = 10;        // diagnostics on every K-th solve, and on every solve that is not
+                                     // OK or after which an input was rejected (1 = every solve)
   void bind(params::Table& t);
 };
 

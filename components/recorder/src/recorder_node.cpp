@@ -40,6 +40,8 @@ void RecorderConfig::bind(params::Table& t) {
 
 namespace {
 
+constexpr const char* kStatusNames[] = {"OK", "MAX_ITERATIONS", "SAFE_PLAN"};  // MpcCommand.status
+
 const char* relay_state_name(int s) {
   static const char* names[] = {"WAIT", "NOMINAL", "COAST", "FALLBACK", "LAND", "DISARMED"};
   return (s >= 0 && s < 6) ? names[s] : "UNKNOWN";
@@ -98,7 +100,7 @@ struct RecorderNode::Impl {
   std::set<std::pair<std::string, std::uint64_t>> commands_seen, timed_commands;
   std::map<std::string, std::uint64_t> status_counts;
   std::vector<double> iterations;
-  std::uint64_t solves = 0;
+  std::map<std::string, std::pair<std::uint64_t, std::uint64_t>> solve_span;  // controller -> first, last solves
   std::set<std::string> states_visited;
   std::vector<std::string> state_sequence;
   std::set<std::string> controllers;
@@ -206,6 +208,9 @@ struct RecorderNode::Impl {
           std::lock_guard<std::mutex> lock(mutex);
           commands_seen.emplace(m.controller_id(), m.seq());
           controllers.insert(m.controller_id());
+          // Solver statistics of the commands that flew (the MPC's diagnostics are decimated).
+          status_counts[m.status() < 3 ? kStatusNames[m.status()] : "UNKNOWN"]++;
+          iterations.push_back(m.iterations());
         });
     timing_reader = std::make_unique<decltype(timing_reader)::element_type>(
         p, ctx.topic("relay/loop_timing"), stream, [this](const edgefly::msg::LoopTiming& m, const dds::SampleMeta&) {
@@ -246,10 +251,9 @@ struct RecorderNode::Impl {
                         m.odom_rejected_nonfinite(), m.odom_rejected_stale(), m.odom_rejected_order(),
                         m.solver_failures());
           std::lock_guard<std::mutex> lock(mutex);
-          static const char* names[] = {"OK", "MAX_ITERATIONS", "SAFE_PLAN"};
-          status_counts[m.status() < 3 ? names[m.status()] : "UNKNOWN"]++;
-          iterations.push_back(m.iterations());
-          ++solves;
+          auto& span = solve_span[m.controller_id()];  // the replica's cumulative solve counter
+          if (span.first == 0) span.first = m.solves();
+          span.second = m.solves();
         });
     att_reader = std::make_unique<decltype(att_reader)::element_type>(
         p, ctx.topic("command/roll_pitch_yawrate_thrust"), dds::Qos::state(),
@@ -356,6 +360,10 @@ struct RecorderNode::Impl {
     j["relay"] = relay;
     double it_mean = 0.0;
     for (double v : iterations) it_mean += v / static_cast<double>(iterations.size());
+    // Solves of every replica in the recording window, from the diagnostics' cumulative counters
+    // (published every diagnostics_every solves, so the ends are exact to that many).
+    std::uint64_t solves = 0;
+    for (const auto& [id, span] : solve_span) solves += span.second - span.first + 1;
     j["mpc"] = {{"solves", solves}, {"iterations_mean", it_mean}, {"status_counts", status_counts}};
     nlohmann::json cpu = nlohmann::json::object();
     for (const auto& src : cpu_sources) {

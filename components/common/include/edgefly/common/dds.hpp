@@ -97,7 +97,14 @@ struct Qos {
   int ownership_strength = 0;         // writer only
 
   static Qos state() { return {}; }
-  static Qos command() { Qos q; q.reliable = true; return q; }
+  /// MPC commands: best-effort, keep-last-1. Each command carries the whole plan and supersedes the
+  /// last; the relay bridges a lost one with the plan it holds (a resend would come late and be
+  /// refused as stale). A reliable writer costed the MPC ~1.2 points of a core in heartbeats,
+  /// ACKNACKs and timer wake-ups (docs/results.md, "Command QoS").
+  static Qos command() { return {}; }
+  /// Hot standby's command topic (EXCLUSIVE ownership, MANUAL_BY_TOPIC liveliness, DEADLINE): kept
+  /// reliable, the QoS its failover times were measured with (docs/resilience.md).
+  static Qos command_standby() { Qos q; q.reliable = true; return q; }
   static Qos status() { Qos q; q.reliable = true; q.transient_local = true; return q; }
   static Qos stream(int depth) { Qos q; q.reliable = true; q.depth = depth; return q; }
   /// The MPC's read of the relay's loop timing: best-effort (a lost sample only thins the delay
