@@ -99,7 +99,7 @@ struct Qos {
   static Qos state() { return {}; }
   /// MPC commands: best-effort, keep-last-1. Each command carries the whole plan and supersedes the
   /// last; the relay bridges a lost one with the plan it holds (a resend would come late and be
-  /// refused as stale). A reliable writer costed the MPC ~1.2 points of a core in heartbeats,
+  /// refused as stale). A reliable writer cost the MPC ~1.3 points of a core in heartbeats,
   /// ACKNACKs and timer wake-ups (docs/results.md, "Command QoS").
   static Qos command() { return {}; }
   /// Hot standby's command topic (EXCLUSIVE ownership, MANUAL_BY_TOPIC liveliness, DEADLINE): kept
