@@ -185,7 +185,30 @@ TEST(UrdfLoader, InertiaInARotatedInertialFrameIsExpressedInBodyAxes) {
 
 TEST(UrdfLoader, UnreadableInputIsRefused) {
   EXPECT_THROW(load_urdf_file("/nonexistent/firefly.urdf"), UrdfError);
-  EXPECT_NE(load_error("<robot name=\"x\"><link name=\"base_link\"/><joint").find("urdfdom refused"), std::string::npos);
+  EXPECT_NE(load_error("<robot name=\"x\"><link name=\"base_link\"/><joint").find("XML parse error"), std::string::npos);
+  EXPECT_NE(load_error("<robot name=\"x\"><link name=\"base_link\"/><joint name=\"j\" type=\"fixed\">"
+                       "<parent link=\"base_link\"/><child link=\"nope\"/></joint></robot>")
+                .find("urdfdom refused"),
+            std::string::npos);
+}
+
+// Joints that close a loop made urdfdom leak the loop's links (a shared_ptr cycle) when it refused the
+// file (test/fuzz/regressions/urdf_loader, LeakSanitizer). Loops are refused first, naming the joints.
+TEST(UrdfLoader, JointLoopsAreRefusedBeforeParsing) {
+  const std::string ok = read("firefly.urdf");
+  // A joint whose first <child> is its own parent (urdfdom reads the first of each).
+  const std::string self = replace(ok, "<child link=\"rotor_0\"/>", "<child link=\"base_link\"/><child link=\"rotor_0\"/>");
+  std::string e = load_error(self);
+  EXPECT_NE(e.find("loop"), std::string::npos) << e;
+  EXPECT_NE(e.find("link \"base_link\" is its own ancestor through joint(s) \"rotor_0_joint\""), std::string::npos) << e;
+  // Two joints back to back: rotor_0 -> base_link closes base_link -> rotor_0.
+  const std::string two = replace(ok, "</robot>",
+                                  "<joint name=\"back\" type=\"fixed\"><parent link=\"rotor_0\"/>"
+                                  "<child link=\"base_link\"/></joint></robot>");
+  e = load_error(two);
+  EXPECT_NE(e.find("\"rotor_0_joint\""), std::string::npos) << e;
+  EXPECT_NE(e.find("\"back\""), std::string::npos) << e;
+  EXPECT_EQ(e.find("\"rotor_1_joint\""), std::string::npos) << e;  // not in the loop
 }
 
 // A truncated multi-byte UTF-8 sequence made TinyXML 2.6 (inside urdfdom) read past the buffer

@@ -14,8 +14,12 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace edgefly::vehicle {
 namespace {
@@ -322,10 +326,81 @@ void check_text(const std::string& xml, const std::string& source) {
   }
 }
 
+// urdfdom links every joint's parent to its child with a shared_ptr (Link::child_links) before it
+// looks for the root. Joints that close a loop (a joint whose child is its own parent, or a chain
+// that returns to its start) make a reference cycle: urdfdom then refuses the file, but the cycle's
+// links are never freed (found by test/fuzz, LeakSanitizer). The joint graph is checked here first,
+// reading each joint the way urdfdom does (its first <parent link=..> and first <child link=..>).
+void check_joint_tree(const std::string& xml, const std::string& source) {
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
+    throw UrdfError(source + ": XML parse error: " + doc.ErrorStr() + " (fix the XML syntax)");
+  }
+  const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
+  if (robot == nullptr) return;  // urdfdom refuses that itself, with nothing allocated
+  // child link -> (parent link, joint name), one entry per joint
+  std::multimap<std::string, std::pair<std::string, std::string>> parent_of;
+  for (const tinyxml2::XMLElement* j = robot->FirstChildElement("joint"); j != nullptr;
+       j = j->NextSiblingElement("joint")) {
+    const tinyxml2::XMLElement* pe = j->FirstChildElement("parent");
+    const tinyxml2::XMLElement* ce = j->FirstChildElement("child");
+    const char* parent = pe != nullptr ? pe->Attribute("link") : nullptr;
+    const char* child = ce != nullptr ? ce->Attribute("link") : nullptr;
+    if (parent == nullptr || child == nullptr) continue;  // urdfdom refuses these before linking
+    const char* name = j->Attribute("name");
+    parent_of.emplace(child, std::make_pair(parent, name != nullptr ? name : "?"));
+  }
+  // A loop exists iff walking up from some link along parent edges reaches a link already on the
+  // walk. Depth-first over every parent of every link (a link urdfdom would refuse for having two
+  // parents is still walked both ways), iterative so that a long chain cannot exhaust the stack.
+  using Edge = decltype(parent_of)::const_iterator;
+  struct Step {
+    std::string link;
+    Edge next, end;  // the parent edges of `link` not yet walked
+  };
+  std::map<std::string, int> state;  // absent: unvisited, 1: on the current walk, 2: done
+  for (const auto& start : parent_of) {
+    if (state.count(start.first) != 0) continue;
+    std::vector<Step> walk;
+    const auto enter = [&](const std::string& link) {
+      state[link] = 1;
+      const auto [lo, hi] = parent_of.equal_range(link);
+      walk.push_back({link, lo, hi});
+    };
+    enter(start.first);
+    while (!walk.empty()) {
+      Step& top = walk.back();
+      if (top.next == top.end) {
+        state[top.link] = 2;
+        walk.pop_back();
+        continue;
+      }
+      const Edge edge = top.next++;
+      const std::string& up = edge->second.first;
+      const auto seen = state.find(up);
+      if (seen == state.end()) {
+        enter(up);
+      } else if (seen->second == 1) {
+        // The loop: from `up`'s place on the walk to the top, then this edge back to `up`.
+        std::string joints;
+        bool in_loop = false;
+        for (const Step& s : walk) {
+          in_loop = in_loop || s.link == up;
+          if (in_loop) joints += " \"" + std::prev(s.next)->second.second + "\"";
+        }
+        throw UrdfError(source + ": the joints form a loop: link \"" + up + "\" is its own ancestor through joint(s)" +
+                        joints + " (a URDF is a tree: a joint's <child link> must differ from its <parent link> "
+                        "and from every link above it)");
+      }
+    }
+  }
+}
+
 }  // namespace
 
 VehicleParams load_urdf_string(const std::string& xml, const UrdfOptions& options, const std::string& source) {
   check_text(xml, source);
+  check_joint_tree(xml, source);
   const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
   if (!model) {
     throw UrdfError(source + ": urdfdom refused the file (see its log line above; check the XML, the <robot name>, "
