@@ -524,8 +524,11 @@ def fly_single(suite):
     """One MPC: SIGSTOP 2 s; kill -9 and launcher restart; then a rogue floods garbage at 1 kHz."""
     f = Flight(suite, "single", "resilience-single.yaml",
                dict(ds_vars(DS_BASE + 4), TRAJECTORY="circle", RESTART_DELAY_S="1", RELAY_SET=COAST,
-                    # The MPC's own odometry-age check off: the work it queued while hung then reaches the
-                    # relay after SIGCONT, and the relay's check (the one guarding the vehicle) is exercised.
+                    # The MPC's own odometry-age check off: whatever it solves from the backlog after SIGCONT
+                    # reaches the relay, whose check (the one guarding the vehicle) must keep it off the
+                    # vehicle. Whether there is such a solve is a race between the MPC's listener, which
+                    # drains the backlog into a keep-last-1 slot, and its solver thread: 0 to ~10 per run.
+                    # The rogue's 1 s-old replays are what exercise rejected.stale every time.
                     MPC_SET="max_odom_age_s=0"), 38)
     f.start()
     t_nom = f.wait_nominal()
@@ -579,7 +582,6 @@ def check_single(f, run):
     c.check("relay states", w["states"], {"COAST", "FALLBACK"} <= set(w["states"]), "COAST and FALLBACK")
     c.check("max error [m]", fmt(w["max_error_m"]), w["max_error_m"] <= 1.0, "<= 1.0")
     c.check("NOMINAL again", w["final_state"], w["final_state"] == "NOMINAL", "NOMINAL")
-    c.check("stale commands after the pause rejected", stale, stale > 0, "> 0 (rejected.stale + rejected.order)")
     c.check("no command older than validation.max_age_s applied", len(applied_old), not applied_old, "0")
     cases.append(c)
 
@@ -607,12 +609,22 @@ def check_single(f, run):
     c.check("rogue report", report, rep is not None, "written")
     rej = {}
     if rep:
+        # The replay kinds need the genuine traffic overheard: a kind skipped for lack of history would
+        # leave its check passing on nothing (a reliable overhearing reader once matched no MPC writer).
+        for topic in ("commands", "odometry"):
+            heard = rep.get(f"genuine_{topic}_heard", 0)
+            kinds = rep[topic]["kinds"]
+            short = sorted(k for k, v in kinds.items() if v["sent"] < 0.9 * (v["sent"] + v["skipped"]))
+            c.check(f"rogue {topic}: genuine samples overheard, every kind sent", f"{heard} heard, short: {short or 'none'}",
+                    heard > 0 and not short, "> 0 heard; each kind >= 90 % of its ticks")
         sent = rep["commands"]["by_expected_reason"]
         for k in ("nonfinite", "stale", "order", "range", "coverage"):
             rej[k] = int(d("relay", "edgefly_relay_commands_rejected_total", reason=k))
         # nonfinite and range cannot turn into another reason; stale/order/coverage can (a replay delayed
         # past validation.max_age_s is stale, not out of order), so those three are checked together.
-        for k in ("nonfinite", "range"):
+        # A replay >= 1 s old is past validation.max_age_s however it is delayed, and the age check comes
+        # before the order check: these must all be counted stale (the SIGSTOP case cannot promise any).
+        for k in ("nonfinite", "range", "stale"):
             c.check(f"relay commands rejected.{k} (rogue sent {sent.get(k, 0)})", rej[k], rej[k] >= 0.9 * sent.get(k, 0),
                     ">= 90 % of sent")
         n = sum(sent.get(k, 0) for k in ("stale", "order", "coverage"))

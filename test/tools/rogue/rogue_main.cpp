@@ -144,8 +144,12 @@ void run(app::Context& ctx, const Config& config) {
   History<CommandMsg> real_cmds;
   History<OdomMsg> real_odom;
   std::uint64_t real_cmd_count = 0, real_odom_count = 0;
+  // Overhearing must be best-effort: a reliable reader does not match the MPC's best-effort command
+  // writer (Qos::command), and the replay kinds would then be skipped for lack of history.
+  dds::Qos overhear = dds::Qos::stream(50);
+  overhear.reliable = false;
   dds::Reader<CommandMsg, edgefly::msg::MpcCommandPubSubType> cmd_reader(
-      p, ctx.topic("mpc/command"), dds::Qos::stream(50), [&](const CommandMsg& m, const dds::SampleMeta& meta) {
+      p, ctx.topic("mpc/command"), overhear, [&](const CommandMsg& m, const dds::SampleMeta& meta) {
         if (meta.writer_id == cmd_writer.id()) return;  // our own garbage
         std::lock_guard<std::mutex> lock(mutex);
         real_cmds.push(now_mono_ns(), m);
