@@ -69,6 +69,13 @@ nlohmann::json stats_json(const Series& s) {
   const auto st = recorder::summarize(s.v);
   return {{"count", st.count}, {"mean", st.mean}, {"median", st.median}, {"p99", st.p99}, {"max", st.max}};
 }
+
+// Solves per MpcCommand.status, by name.
+nlohmann::json status_json(const std::array<std::uint64_t, 3>& counts) {
+  nlohmann::json j;
+  for (std::uint8_t k = 0; k < counts.size(); ++k) j[command_status_name(k)] = counts[k];
+  return j;
+}
 }  // namespace
 
 struct MpcFleet::Impl {
@@ -401,8 +408,7 @@ struct MpcFleet::Impl {
       vehicles[s.where.ns] = {{"solves", s.solves},
                               {"safe_plans", s.failures},
                               {"skipped_rate", s.skipped_rate},
-                              {"status_counts", {{"OK", s.status_counts[0]}, {"MAX_ITERATIONS", s.status_counts[1]},
-                                                 {"SAFE_PLAN", s.status_counts[2]}}},
+                              {"status_counts", status_json(s.status_counts)},
                               {"odom_rejected", s.rej_nonfinite + s.rej_stale + s.rej_order},
                               {"solve_us", stats_json(s.solve_us)},
                               {"exec_ms", stats_json(s.exec_ms)},

@@ -40,7 +40,6 @@ void RecorderConfig::bind(params::Table& t) {
 
 namespace {
 
-constexpr const char* kStatusNames[] = {"OK", "MAX_ITERATIONS", "SAFE_PLAN"};  // MpcCommand.status
 
 const char* relay_state_name(int s) {
   static const char* names[] = {"WAIT", "NOMINAL", "COAST", "FALLBACK", "LAND", "DISARMED"};
@@ -209,7 +208,7 @@ struct RecorderNode::Impl {
           commands_seen.emplace(m.controller_id(), m.seq());
           controllers.insert(m.controller_id());
           // Solver statistics of the commands that flew (the MPC's diagnostics are decimated).
-          status_counts[m.status() < 3 ? kStatusNames[m.status()] : "UNKNOWN"]++;
+          status_counts[command_status_name(m.status())]++;
           iterations.push_back(m.iterations());
         });
     timing_reader = std::make_unique<decltype(timing_reader)::element_type>(

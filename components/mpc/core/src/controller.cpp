@@ -54,15 +54,6 @@ bool finite_preview(const ReferencePreview& ref) {
 
 }  // namespace
 
-const char* to_string(Status status) {
-  switch (status) {
-    case Status::kOk: return "OK";
-    case Status::kMaxIterations: return "MAX_ITERATIONS";
-    case Status::kSafePlan: return "SAFE_PLAN";
-  }
-  return "?";
-}
-
 Controller::Controller(const Params& params) : params_(params) {
   validate_or_throw(params_);
   data_ = ProblemData(params_);

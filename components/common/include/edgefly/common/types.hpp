@@ -20,6 +20,28 @@ using TimeNs = std::int64_t;
 constexpr double ns_to_s(TimeNs t_ns) { return static_cast<double>(t_ns) * 1e-9; }
 constexpr TimeNs s_to_ns(double t_s) { return static_cast<TimeNs>(t_s * 1e9); }
 
+/// MpcCommand.status: set by the MPC, read by the relay (a safe plan is not fresh) and the recorder.
+enum class CommandStatus : std::uint8_t {
+  kOk = 0,             // solver converged within tolerance
+  kMaxIterations = 1,  // iteration cap hit; the plan is usable (finite, within bounds)
+  kSafePlan = 2,       // invalid input or solver failure: a hover plan, not a fresh command
+};
+
+constexpr const char* to_string(CommandStatus status) {
+  switch (status) {
+    case CommandStatus::kOk: return "OK";
+    case CommandStatus::kMaxIterations: return "MAX_ITERATIONS";
+    case CommandStatus::kSafePlan: return "SAFE_PLAN";
+  }
+  return "UNKNOWN";
+}
+
+/// The name of an MpcCommand.status octet as it comes off the wire: any value, "UNKNOWN" past 2.
+constexpr const char* command_status_name(std::uint8_t status) {
+  return status <= static_cast<std::uint8_t>(CommandStatus::kSafePlan) ? to_string(static_cast<CommandStatus>(status))
+                                                                       : "UNKNOWN";
+}
+
 /// One odometry sample of the vehicle, as nav_msgs/Odometry carries it in edgefly.
 struct OdometrySample {
   TimeNs stamp_ns = 0;                                   // robot clock, when the state was sampled

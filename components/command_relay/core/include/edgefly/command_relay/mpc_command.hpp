@@ -10,13 +10,6 @@
 
 namespace edgefly::relay {
 
-/// MpcCommand.status.
-enum class CommandStatus : std::uint8_t {
-  kOk = 0,             // solver converged
-  kMaxIterations = 1,  // iteration cap hit; the plan is usable
-  kSafePlan = 2,       // solver failed, the edge sent a hover plan: not a fresh command
-};
-
 struct MpcCommand {
   std::string controller_id;         // replica name, e.g. "mpc-a"
   std::uint64_t seq = 0;             // +1 per command of this controller

@@ -14,13 +14,8 @@
 
 namespace edgefly::mpc {
 
-/// Mirrors MpcCommand.status.
-enum class Status : std::uint8_t {
-  kOk = 0,             // converged within tolerance
-  kMaxIterations = 1,  // iteration limit reached; the plan is usable (finite, within bounds)
-  kSafePlan = 2,       // invalid input or solver failure: hover plan (T = g/thrust_scale, level, no yaw rate)
-};
-const char* to_string(Status status);
+/// MpcCommand.status (types.hpp). The safe plan is hover: T = g/thrust_scale, level, no yaw rate.
+using Status = CommandStatus;
 
 struct Result {
   std::vector<PlanStep> plan;        // N steps, preallocated; step k applies over [start + k dt, start + (k+1) dt)
