@@ -99,11 +99,8 @@ void run(app::Context& ctx, const Config& config) {
 
   // Best-effort, or reliable under hot standby: the same choice as the MPC's writer (a reliable
   // reader does not match a best-effort writer; the no-writer warning below names the key).
-  dds::Qos cq = config.exclusive_ownership ? dds::Qos::command_standby() : dds::Qos::command();
-  if (config.exclusive_ownership) {
-    cq.exclusive_ownership = true;
-    cq.deadline_s = config.command_deadline_s;
-  }
+  const dds::Qos cq =
+      config.exclusive_ownership ? dds::Qos::command_standby(config.command_deadline_s) : dds::Qos::command();
   dds::ReaderEvents cmd_events;
   cmd_events.on_deadline_missed = [&] {
     m_deadline_missed.inc();

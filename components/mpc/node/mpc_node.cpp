@@ -139,13 +139,10 @@ struct MpcNode::Impl {
     diag_msg.backend(config.mpc.solver);
 
     auto& p = ctx.participant();
-    dds::Qos cq = config.exclusive_ownership ? dds::Qos::command_standby() : dds::Qos::command();
+    dds::Qos cq = config.exclusive_ownership ? dds::Qos::command_standby(config.command_deadline_s) : dds::Qos::command();
     if (config.exclusive_ownership) {
-      cq.exclusive_ownership = true;
       cq.ownership_strength = config.ownership_strength;
       cq.liveliness_lease_s = config.liveliness_lease_s;
-      // DEADLINE is request/offered: a relay requesting one matches only writers offering one as short.
-      cq.deadline_s = config.command_deadline_s;
     }
     cmd_writer = std::make_unique<CommandWriter>(p, ctx.topic("mpc/command"), cq);
     c.metrics()

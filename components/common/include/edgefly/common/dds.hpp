@@ -102,9 +102,16 @@ struct Qos {
   /// refused as stale). A reliable writer cost the MPC ~1.3 points of a core in heartbeats,
   /// ACKNACKs and timer wake-ups (docs/results.md, "Command QoS").
   static Qos command() { return {}; }
-  /// Hot standby's command topic (EXCLUSIVE ownership, MANUAL_BY_TOPIC liveliness, DEADLINE): kept
-  /// reliable, the QoS its failover times were measured with (docs/resilience.md).
-  static Qos command_standby() { Qos q; q.reliable = true; return q; }
+  /// Hot standby's command topic: EXCLUSIVE ownership and a DEADLINE (request/offered: a relay
+  /// requesting one matches only writers offering one as short), kept reliable, the QoS its failover
+  /// times were measured with (docs/resilience.md). The writer adds its strength and liveliness lease.
+  static Qos command_standby(double deadline_s) {
+    Qos q;
+    q.reliable = true;
+    q.exclusive_ownership = true;
+    q.deadline_s = deadline_s;
+    return q;
+  }
   static Qos status() { Qos q; q.reliable = true; q.transient_local = true; return q; }
   static Qos stream(int depth) { Qos q; q.reliable = true; q.depth = depth; return q; }
   /// The MPC's read of the relay's loop timing: best-effort (a lost sample only thins the delay
