@@ -53,6 +53,9 @@ void NodeConfig::bind(params::Table& t) {
         "publish mpc/diagnostics on every K-th solve and at once on a solve that is not OK or after a rejected input "
         "(1 = every solve; the command itself carries status, iterations and cost)",
         1, 1000);
+  t.add("solve_in_receive_thread", &solve_in_receive_thread,
+        "solve in the DDS callback that accepted the odometry, saving a thread hand-off (a wake-up and a "
+        "context switch) per cycle; the other inputs' callbacks wait meanwhile (false: solve on the node's thread)");
 }
 
 namespace {
@@ -90,6 +93,10 @@ struct MpcNode::Impl {
   TimeNs last_input_mono_ns = 0;
   TimeNs last_solve_mono_ns = 0;
   TimeNs last_solved_stamp_ns = 0;  // odometry stamp of the last solve (rate limit)
+  // 3/4 of a period: odometry at 2x rate_hz is halved, while a 100 Hz stream whose stamps jitter by
+  // up to 2.5 ms is solved sample for sample.
+  const TimeNs min_period_ns = static_cast<TimeNs>(0.75e9 / config.rate_hz);
+  bool announced = false;  // the solving thread's "inputs arrived" line
 
   // Counters (also in diagnostics).
   std::uint64_t rej_nonfinite = 0, rej_stale = 0, rej_order = 0, rej_range = 0, ref_rejected = 0, failures = 0,
@@ -152,7 +159,10 @@ struct MpcNode::Impl {
         .set(config.exclusive_ownership ? config.ownership_strength : 0);
     diag_writer = std::make_unique<DiagWriter>(p, ctx.topic("mpc/diagnostics"), dds::Qos::stream(10));
     odom_reader = std::make_unique<OdomReader>(p, ctx.topic("odometry"), dds::Qos::state(),
-                                               [this](const nav_msgs::msg::Odometry& m, const dds::SampleMeta&) { on_odometry(m); });
+                                               [this](const nav_msgs::msg::Odometry& m, const dds::SampleMeta&) {
+                                                 on_odometry(m);
+                                                 if (config.solve_in_receive_thread) solve_if_due();
+                                               });
     ref_reader = std::make_unique<RefReader>(
         p, ctx.topic("reference"), dds::Qos::state(),
         [this](const trajectory_msgs::msg::MultiDOFJointTrajectory& m, const dds::SampleMeta&) { on_reference(m); });
@@ -264,58 +274,70 @@ struct MpcNode::Impl {
     diag_writer->write(diag_msg);
   }
 
+  // One solve from the newest inputs, when an odometry sample is new and due under the rate limit.
+  // Called on one thread only: the DDS receive thread (solve_in_receive_thread) or the node's own.
+  void solve_if_due() {
+    OdometrySample x;
+    TimeNs receive = 0;
+    double rtt = NAN;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!odom_new || !have_ref) return;
+      odom_new = false;
+      // Rate limit on the odometry stamps (the robot's sample clock), not on when samples arrive or
+      // when the last solve ended: transport jitter then never halves the rate of a 100 Hz stream
+      // (which, with hot standby, would also miss the command DEADLINE and flap the ownership).
+      if (last_solved_stamp_ns != 0 && odom.stamp_ns - last_solved_stamp_ns < min_period_ns) return;  // skip it
+      last_solved_stamp_ns = odom.stamp_ns;
+      x = odom;
+      receive = odom_receive_ns;
+      work_ref = ref;  // copy assignment keeps work_ref's storage: the listener may swap ref while we solve
+      rtt = rtt_feedback_s;
+    }
+    if (!announced) {
+      ctx.log().info("inputs arrived: solving at up to {:.0f} Hz ({})", config.rate_hz,
+                     config.solve_in_receive_thread ? "in the DDS receive thread" : "on the node's thread");
+      announced = true;
+    }
+    double delay = NAN;
+    if (config.delay_source == "fixed") delay = config.fixed_delay_s;
+    else if (config.delay_source == "feedback") delay = rtt;  // NaN until the relay reports: controller uses odom age
+    const TimeNs solve_start = now_wall_ns();
+    const Result& res = controller.step(x, work_ref, solve_start, delay);
+    const TimeNs solve_end = now_wall_ns();
+    {
+      std::lock_guard<std::mutex> lock(mutex);  // health() reads it from the HTTP thread
+      last_solve_mono_ns = now_mono_ns();
+    }
+    ++solves;
+    m_solves.inc();
+    m_solve_us.observe(res.solve_time_us);
+    m_delay_s.set(res.delay_compensation_s);
+    if (res.status == Status::kSafePlan) {
+      ++failures;
+      m_safe_plans.inc();
+      warn_log.warn(ctx.log(), "solver: safe plan published ({})", res.safe_plan_reason);
+    }
+    publish(res, SolveStamps{x.stamp_ns, receive, solve_start, solve_end});
+  }
+
   void run() {
     ctx.serve_http([this] { return health(); });
     ctx.log().info("{} ({} backend, N = {}, dt = {} s, delay compensation {}); waiting for {} and {} ...",
                    config.controller_id, config.mpc.solver, config.mpc.horizon_steps, config.mpc.dt_s,
                    config.mpc.delay_compensation ? config.delay_source : "off", ctx.topic("odometry"),
                    ctx.topic("reference"));
-    // 3/4 of a period: odometry at 2x rate_hz is halved, while a 100 Hz stream whose stamps jitter by
-    // up to 2.5 ms is solved sample for sample.
-    const TimeNs min_period = static_cast<TimeNs>(0.75e9 / config.rate_hz);
-    bool announced = false;
+    if (config.solve_in_receive_thread) {
+      while (!ctx.sleep_or_shutdown(std::chrono::milliseconds(100))) {
+      }
+      return;
+    }
     while (!ctx.shutdown_requested()) {
-      OdometrySample x;
-      TimeNs receive = 0;
-      double rtt = NAN;
       {
         std::unique_lock<std::mutex> lock(mutex);
         if (!cv.wait_for(lock, std::chrono::milliseconds(100), [&] { return odom_new && have_ref; })) continue;
-        // Rate limit on the odometry stamps (the robot's sample clock), not on when samples arrive or
-        // when the last solve ended: transport jitter then never halves the rate of a 100 Hz stream
-        // (which, with hot standby, would also miss the command DEADLINE and flap the ownership).
-        if (last_solved_stamp_ns != 0 && odom.stamp_ns - last_solved_stamp_ns < min_period) {
-          odom_new = false;  // odometry faster than rate_hz: skip this sample
-          continue;
-        }
-        last_solved_stamp_ns = odom.stamp_ns;
-        odom_new = false;
-        x = odom;
-        receive = odom_receive_ns;
-        work_ref = ref;  // copy assignment keeps work_ref's storage: the listener may swap ref while we solve
-        rtt = rtt_feedback_s;
       }
-      if (!announced) {
-        ctx.log().info("inputs arrived: solving at up to {:.0f} Hz", config.rate_hz);
-        announced = true;
-      }
-      double delay = NAN;
-      if (config.delay_source == "fixed") delay = config.fixed_delay_s;
-      else if (config.delay_source == "feedback") delay = rtt;  // NaN until the relay reports: controller uses odom age
-      const TimeNs solve_start = now_wall_ns();
-      const Result& res = controller.step(x, work_ref, solve_start, delay);
-      const TimeNs solve_end = now_wall_ns();
-      last_solve_mono_ns = now_mono_ns();
-      ++solves;
-      m_solves.inc();
-      m_solve_us.observe(res.solve_time_us);
-      m_delay_s.set(res.delay_compensation_s);
-      if (res.status == Status::kSafePlan) {
-        ++failures;
-        m_safe_plans.inc();
-        warn_log.warn(ctx.log(), "solver: safe plan published ({})", res.safe_plan_reason);
-      }
-      publish(res, SolveStamps{x.stamp_ns, receive, solve_start, solve_end});
+      solve_if_due();
     }
   }
 };

@@ -35,6 +35,8 @@ struct NodeConfig {
   double health_timeout_s = 1.0;     // unhealthy if inputs arrive but no solve for this long
   int diagnostics_every = 10;        // diagnostics on every K-th solve, and on every solve that is not
                                      // OK or after which an input was rejected (1 = every solve)
+  bool solve_in_receive_thread = true;  // solve in the DDS callback that accepted the odometry (no
+                                        // hand-off wake-up per cycle); false: on the node's own thread
   void bind(params::Table& t);
 };
 

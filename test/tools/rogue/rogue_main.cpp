@@ -94,6 +94,8 @@ struct History {
       if (now - it->first >= age_ns) return it->second;
     return std::nullopt;
   }
+  /// How far back the history reaches (0 when empty).
+  TimeNs span(TimeNs now) const { return items.empty() ? 0 : now - items.front().first; }
   std::optional<Msg> newest() const {
     if (items.empty()) return std::nullopt;
     return items.back().second;
@@ -167,6 +169,25 @@ void run(app::Context& ctx, const Config& config) {
                  config.warmup_s, config.commands ? ctx.topic("mpc/command") : "", config.commands && config.odometry ? " and " : "",
                  config.odometry ? ctx.topic("odometry") : "", config.rate_hz, config.impersonate);
   if (ctx.sleep_or_shutdown(std::chrono::nanoseconds(static_cast<TimeNs>(config.warmup_s * 1e9)))) return;
+  // The 1 s-old replays need 1 s of genuine history, which discovery may have delayed past warmup_s:
+  // wait for it (at most kHistoryWait), or the first ticks of those kinds would be skipped.
+  constexpr TimeNs kReplayAge = 1'000'000'000, kHistoryWait = 5'000'000'000;
+  for (const TimeNs until = now_mono_ns() + kHistoryWait;;) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      const TimeNs now = now_mono_ns();
+      const bool cmds_ok = !config.commands || real_cmds.span(now) > kReplayAge + 50'000'000;
+      const bool odom_ok = !config.odometry || real_odom.span(now) > kReplayAge + 50'000'000;
+      if (cmds_ok && odom_ok) break;
+      if (now > until) {
+        ctx.log().warn("ROGUE: after {:.1f} s of extra listening the genuine history spans {:.2f} s (commands) and "
+                       "{:.2f} s (odometry), short of the 1 s the stale replays need; they are skipped until it does",
+                       ns_to_s(kHistoryWait), ns_to_s(real_cmds.span(now)), ns_to_s(real_odom.span(now)));
+        break;
+      }
+    }
+    if (ctx.sleep_or_shutdown(std::chrono::milliseconds(10))) return;
+  }
 
   std::array<std::uint64_t, kKinds> cmd_sent{}, odom_sent{}, cmd_skipped{}, odom_skipped{};
   RateLoop loop(config.rate_hz);
@@ -185,7 +206,7 @@ void run(app::Context& ctx, const Config& config) {
         base.controller_id(config.impersonate);
         switch (k) {
           case 0: base.seq(base.seq() + 1); base.plan()[base.plan().size() / 2].roll_rad(NAN); cmd = base; break;
-          case 1: cmd = real_cmds.older_than(mono, 1'000'000'000); break;
+          case 1: cmd = real_cmds.older_than(mono, kReplayAge); break;
           case 2: cmd = real_cmds.older_than(mono, 30'000'000); break;
           case 3: cmd = newest; break;
           case 4: base.seq(base.seq() + 1); for (auto& u : base.plan()) u.thrust_mps2(60.0); cmd = base; break;
@@ -209,7 +230,7 @@ void run(app::Context& ctx, const Config& config) {
           switch (k) {
             case 0: bump(); base.pose().pose().position().x(NAN); odom = base; break;
             case 1: bump(); base.pose().pose().orientation().w(1.0); base.pose().pose().orientation().x(1.0); odom = base; break;
-            case 2: odom = real_odom.older_than(mono, 1'000'000'000); break;
+            case 2: odom = real_odom.older_than(mono, kReplayAge); break;
             case 3: odom = real_odom.older_than(mono, 30'000'000); break;
             case 4: odom = newest; break;
             case 5: base.header().stamp(convert::to_msg_time(wall + 10'000'000'000LL)); odom = base; break;
