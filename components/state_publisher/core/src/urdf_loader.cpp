@@ -351,8 +351,8 @@ void check_joint_tree(const std::string& xml, const std::string& source) {
     parent_of.emplace(child, std::make_pair(parent, name != nullptr ? name : "?"));
   }
   // A loop exists iff walking up from some link along parent edges reaches a link already on the
-  // walk. Depth-first over every parent of every link (a link urdfdom would refuse for having two
-  // parents is still walked both ways), iterative so that a long chain cannot exhaust the stack.
+  // walk. Depth-first over every parent of every link (a link that is the child of two joints is
+  // walked up both), iterative so that a long chain cannot exhaust the stack.
   using Edge = decltype(parent_of)::const_iterator;
   struct Step {
     std::string link;
