@@ -526,9 +526,10 @@ def fly_single(suite):
                dict(ds_vars(DS_BASE + 4), TRAJECTORY="circle", RESTART_DELAY_S="1", RELAY_SET=COAST,
                     # The MPC's own odometry-age check off: whatever it solves from the backlog after SIGCONT
                     # reaches the relay, whose check (the one guarding the vehicle) must keep it off the
-                    # vehicle. Whether there is such a solve is a race between the MPC's listener, which
-                    # drains the backlog into a keep-last-1 slot, and its solver thread: 0 to ~10 per run.
-                    # The rogue's 1 s-old replays are what exercise rejected.stale every time.
+                    # vehicle. How much that is depends on the MPC's threads: solving in the receive thread
+                    # (the default) it solves backlog samples as they are drained (29 and 36 in two runs);
+                    # on its own thread it was a race with the drain (0 to ~10). Hence no bound on the
+                    # count: the rogue's 1 s-old replays are what exercise rejected.stale every time.
                     MPC_SET="max_odom_age_s=0"), 38)
     f.start()
     t_nom = f.wait_nominal()
