@@ -108,13 +108,8 @@ struct ExtensionAttr {
 };
 
 // Reads <edgefly_multirotor .../> into p; spin overrides per rotor link go into spin_override.
-void read_extension(const std::string& xml, const std::string& source, VehicleParams& p,
-                    std::map<std::string, int>& spin_override, std::vector<std::string>& errors) {
-  tinyxml2::XMLDocument doc;
-  if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
-    errors.push_back(source + ": XML parse error: " + doc.ErrorStr() + " (fix the XML syntax)");
-    return;
-  }
+void read_extension(const tinyxml2::XMLDocument& doc, VehicleParams& p, std::map<std::string, int>& spin_override,
+                    std::vector<std::string>& errors) {
   const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
   const tinyxml2::XMLElement* ext = robot != nullptr ? robot->FirstChildElement(kExtension) : nullptr;
   if (ext == nullptr) {
@@ -331,11 +326,7 @@ void check_text(const std::string& xml, const std::string& source) {
 // that returns to its start) make a reference cycle: urdfdom then refuses the file, but the cycle's
 // links are never freed (found by test/fuzz, LeakSanitizer). The joint graph is checked here first,
 // reading each joint the way urdfdom does (its first <parent link=..> and first <child link=..>).
-void check_joint_tree(const std::string& xml, const std::string& source) {
-  tinyxml2::XMLDocument doc;
-  if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
-    throw UrdfError(source + ": XML parse error: " + doc.ErrorStr() + " (fix the XML syntax)");
-  }
+void check_joint_tree(const tinyxml2::XMLDocument& doc, const std::string& source) {
   const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
   if (robot == nullptr) return;  // urdfdom refuses that itself, with nothing allocated
   // child link -> (parent link, joint name), one entry per joint
@@ -400,7 +391,13 @@ void check_joint_tree(const std::string& xml, const std::string& source) {
 
 VehicleParams load_urdf_string(const std::string& xml, const UrdfOptions& options, const std::string& source) {
   check_text(xml, source);
-  check_joint_tree(xml, source);
+  // One TinyXML2 parse serves the joint-graph check and the extension element; XML it cannot parse
+  // is refused here, before urdfdom sees it.
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
+    throw UrdfError(source + ": XML parse error: " + doc.ErrorStr() + " (fix the XML syntax)");
+  }
+  check_joint_tree(doc, source);
   const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
   if (!model) {
     throw UrdfError(source + ": urdfdom refused the file (see its log line above; check the XML, the <robot name>, "
@@ -439,7 +436,7 @@ VehicleParams load_urdf_string(const std::string& xml, const UrdfOptions& option
 
   // ---- extension element: motor and aero constants
   std::map<std::string, int> spin_override;
-  read_extension(xml, source, p, spin_override, errors);
+  read_extension(doc, p, spin_override, errors);
 
   // ---- rotors: links <prefix>N, positioned by the joint chain from the base link
   std::map<int, RotorParams> by_number;
