@@ -53,8 +53,20 @@ import csv, sys
 run = sys.argv[1]
 odom = list(csv.DictReader(open(f"{run}/odometry.csv")))
 status = list(csv.DictReader(open(f"{run}/relay_status.csv")))
-t_coast = next(float(r["t_s"]) for r in status if r["state"] == "COAST")
 t_fb = next(float(r["t_s"]) for r in status if r["state"] == "FALLBACK")
+# The COAST the fault began with: the episode just before FALLBACK (a host stall can make an earlier,
+# brief COAST during the hover; that one is not the fault).
+t_coast, prev = None, None
+for r in status:
+    t, st = float(r["t_s"]), r["state"]
+    if t >= t_fb:
+        break
+    if st == "COAST" and prev != "COAST":
+        t_coast = t
+    prev = st
+if t_coast is None:
+    print("  FAIL no COAST before the first FALLBACK")
+    sys.exit(1)
 t_land = next(float(r["t_s"]) for r in status if r["state"] == "LAND")
 t0 = float(odom[0]["t_s"])
 hold = [abs(float(r["z_m"]) - 2.0) for r in odom if t0 + 8.0 <= float(r["t_s"]) < t_coast]

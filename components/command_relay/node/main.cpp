@@ -67,7 +67,6 @@ void run(app::Context& ctx, const Config& config) {
   auto& m_switches = met.gauge("edgefly_relay_controller_switches", "changes of the active controller (failovers)");
   auto& m_deadline_missed = met.counter("edgefly_relay_command_deadline_missed_total",
                                         "command DEADLINE missed (exclusive ownership: the owner fell silent)");
-  auto& m_writers_alive = met.gauge("edgefly_relay_command_writers_alive", "MPC command writers alive (liveliness)");
   auto& m_writers_matched = met.gauge("edgefly_relay_command_writers_matched", "MPC command writers matched");
   auto& m_odom_rejected = met.gauge("edgefly_relay_odom_rejected", "odometry samples refused (all reasons)");
   auto& m_odom_range = met.counter("edgefly_relay_odom_rejected_range_total",
@@ -112,8 +111,9 @@ void run(app::Context& ctx, const Config& config) {
     deadline_log.warn(ctx.log(), "no command for {:.0f} ms (deadline) from {}: ownership passes to the next live replica",
                       config.command_deadline_s * 1e3, active.empty() ? "-" : active);
   };
+  // Never called in any run so far: this reader requests AUTOMATIC liveliness (the default), and
+  // Fast DDS 2.9 does not report the MPC writers' MANUAL_BY_TOPIC liveliness to it. Logged if it does.
   cmd_events.on_liveliness_changed = [&](int alive, int not_alive) {
-    m_writers_alive.set(alive);
     ctx.log().info("command writers: {} alive, {} not alive", alive, not_alive);
   };
   dds::Reader<edgefly::msg::MpcCommand, edgefly::msg::MpcCommandPubSubType> cmd_reader(
@@ -173,6 +173,7 @@ void run(app::Context& ctx, const Config& config) {
   std::string last_controller;
   TimeNs unmatched_since_ns = now_mono_ns();
   bool warned_unmatched = false;
+  int last_writers = 0;
   for (long tick = 0; !ctx.shutdown_requested(); ++tick) {
     loop.wait();
     const TimeNs now = now_wall_ns();
@@ -217,7 +218,12 @@ void run(app::Context& ctx, const Config& config) {
     out_writer.write(out);
     // A QoS mismatch (DEADLINE, ownership kind, reliability) fails silently in DDS: say so once.
     const int writers = cmd_reader.matched();
-    m_writers_matched.set(writers);
+    if (writers != last_writers) {
+      // Replicas joining and leaving (a dead one leaves at its participant lease, not at once).
+      ctx.log().info("MPC command writers matched: {} (was {})", writers, last_writers);
+      last_writers = writers;
+      m_writers_matched.set(writers);
+    }
     if (writers > 0) {
       unmatched_since_ns = now_mono_ns();
       warned_unmatched = false;

@@ -114,6 +114,8 @@ struct MpcNode::Impl {
   metrics::Counter& m_safe_plans;
   metrics::Histogram& m_solve_us;
   metrics::Gauge& m_delay_s;
+  metrics::Gauge& m_cmd_readers;
+  int cmd_readers = 0;  // command readers matched at the last publish (a relay, or none)
   app::RateLimitedLog warn_log{1.0};
 
   edgefly::msg::MpcCommand cmd_msg;  // reused: plan storage allocated once
@@ -137,7 +139,9 @@ struct MpcNode::Impl {
         m_safe_plans(c.metrics().counter("edgefly_mpc_safe_plans_total", "solves that published the hover safe plan")),
         m_solve_us(c.metrics().histogram("edgefly_mpc_solve_time_us", "solver wall time",
                                          {50, 100, 150, 200, 250, 300, 400, 500, 750, 1000, 2000, 5000, 10000})),
-        m_delay_s(c.metrics().gauge("edgefly_mpc_delay_compensation_s", "delay the state was predicted ahead")) {
+        m_delay_s(c.metrics().gauge("edgefly_mpc_delay_compensation_s", "delay the state was predicted ahead")),
+        m_cmd_readers(c.metrics().gauge("edgefly_mpc_command_readers_matched",
+                                        "command readers matched (the relay, a recorder; 0: nobody takes this replica's plans)")) {
     cmd_msg.plan().reserve(static_cast<std::size_t>(kMaxHorizonSteps));
     cmd_msg.controller_id(config.controller_id);
     cmd_msg.edge_host_id(host);
@@ -258,6 +262,12 @@ struct MpcNode::Impl {
     const TimeNs send = now_wall_ns();
     set_send_stamp(send, cmd_msg);
     cmd_writer->write(cmd_msg);
+    // A standby replica is only a standby once the relay has matched it: say when that changes.
+    if (const int readers = cmd_writer->matched(); readers != cmd_readers) {
+      ctx.log().info("{} command reader(s) matched on {} (was {})", readers, cmd_writer->topic(), cmd_readers);
+      cmd_readers = readers;
+      m_cmd_readers.set(readers);
+    }
     InputRejections rejected;
     {
       std::lock_guard<std::mutex> lock(mutex);

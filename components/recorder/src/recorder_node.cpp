@@ -101,6 +101,8 @@ struct RecorderNode::Impl {
   std::vector<double> iterations;
   std::map<std::string, std::pair<std::uint64_t, std::uint64_t>> solve_span;  // controller -> first, last solves
   std::set<std::string> states_visited;
+  static constexpr double kNoStatusWarnS = 5.0;
+  bool warned_no_status = false;
   std::vector<std::string> state_sequence;
   std::set<std::string> controllers;
   edgefly::msg::RelayStatus last_status;
@@ -308,6 +310,13 @@ struct RecorderNode::Impl {
     ctx.log().info("[{:6.1f}/{:s} s] RTT {:5.2f} ms | error {:5.3f} m | relay {:8s} | commands {:6d} | odometry {:6d}",
                    ctx.elapsed_s(), dur > 0 ? fmt::format("{:.0f}", dur) : std::string("inf"), med_rtt, last_err,
                    have_status ? relay_state_name(last_status.state()) : "-", commands_seen.size(), odom_count.load());
+    // The vehicle is heard but the relay is not: a run folder without the relay's side is no use.
+    if (!have_status && !warned_no_status && odom_count.load() > 0 && ctx.elapsed_s() > kNoStatusWarnS) {
+      ctx.log().warn("odometry arrives but no {} for {:.0f} s: is the relay running on this domain? With "
+                     "security on, both need identities from one PKI (scripts/make-pki) and the recorder's permissions",
+                     ctx.topic("relay/status"), kNoStatusWarnS);
+      warned_no_status = true;
+    }
   }
 
   nlohmann::json summary() {

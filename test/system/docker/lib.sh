@@ -106,6 +106,9 @@ save_logs() {
     for s in discovery mpc "${EXTRA_EDGE_SERVICES[@]}" state-publisher command-relay reference-generator recorder; do
       echo "--- $s (last 10 lines)"; grep "^${s}_1 " "$WORK/compose.log" | tail -n 10 || true
     done
+    # The last 10 lines rarely reach back to what went wrong first: the relay's own account.
+    echo "--- command-relay: state changes, rejections, deadline misses (first 25)"
+    grep "^command-relay_1 " "$WORK/compose.log" | grep -E "state [A-Z]+ -> |rejected|deadline" | head -n 25 || true
   fi
 }
 

@@ -181,6 +181,15 @@ class Flight:
                     return t
         return None
 
+    def match_gained(self, proc, after_ns):
+        """True once `proc` logged a command-writer match count rising ("matched: 3 (was 2)") after after_ns."""
+        with self.lock:
+            for t, line in self.lines:
+                m = re.search(rf"^{re.escape(proc)}\s*\|.*command writers matched: (\d+) \(was (\d+)\)", line)
+                if t >= after_ns and m and int(m.group(1)) > int(m.group(2)):
+                    return True
+        return False
+
     def wait_for(self, what, predicate, timeout_s):
         end = time.time() + timeout_s
         while time.time() < end:
@@ -432,7 +441,21 @@ def fly_standby(suite):
     f.sleep_until(base + 7.0)
     f.signal("mpc-b", signal.SIGKILL, "kill -9 mpc-b")
     f.wait_for("mpc-b restarted", lambda: f.restarts.get("mpc-b", 0) >= 1, 10)
-    f.wait_for("mpc-b ready again", lambda: f.line_after(r"mpc-b is ready", f.events[-1][1]), 15)
+    t_kill_b = f.events[-1][1]
+    f.wait_for("mpc-b ready again", lambda: f.line_after(r"mpc-b is ready", t_kill_b), 15)
+    # Ready (solving) says mpc-b hears the vehicle, not that the relay has matched its command writer:
+    # both match through server 1 alone, and on a loaded host the second can come seconds later.
+    # Wait (bounded) for both sides of that match before taking the primary away; the check reports it.
+    t_ready = time.time()
+    end = t_ready + 10.0
+    matched_b = matched_relay = None
+    while time.time() < end and (matched_b is None or matched_relay is None):
+        if matched_b is None and metric(scrape(METRICS["mpc-b"], timeout=0.5), "edgefly_mpc_command_readers_matched") >= 1:
+            matched_b = time.time() - t_ready
+        if matched_relay is None and f.match_gained("relay", t_kill_b):
+            matched_relay = time.time() - t_ready
+        time.sleep(0.05)
+    f.data["mpc_b_match_after_ready_s"] = {"mpc-b": matched_b, "relay": matched_relay}
     f.sleep_until(max(time.time() + 2.0, base + 11.0))
     f.signal("mpc-a", signal.SIGKILL, "kill -9 mpc-a again")
     return f
@@ -465,6 +488,10 @@ def check_standby(f, run):
             f"mpc-b restarted with server 1 only; after mpc-a's 2nd kill the relay played {', '.join(after['controllers'])}"
             f" (gap {fmt(wk['gap_ms'], 0)} ms)")
     c.check("relay states", w["states"], set(w["states"]) <= {"NOMINAL", "COAST"}, "only NOMINAL/COAST")
+    m = f.data.get("mpc_b_match_after_ready_s", {})
+    c.check("restarted mpc-b's command writer matched, after ready [s] (mpc-b / relay side)",
+            " / ".join("never" if m.get(k) is None else fmt(m[k], 2) for k in ("mpc-b", "relay")),
+            m.get("mpc-b") is not None and m.get("relay") is not None, "both within 10 s")
     c.check("rejoined replica plays", after["controllers"], "mpc-b" in after["controllers"], "mpc-b")
     c.check("max error [m]", fmt(w["max_error_m"]), w["max_error_m"] <= 0.2, "<= 0.2")
     c.check("command gap at that failover [ms]", fmt(wk["gap_ms"], 1), wk["gap_ms"] <= 100, "<= 100")

@@ -128,12 +128,25 @@ case "$mode" in
     pairs="${SEC_PAIRS:-3}" ratio_max="${SEC_RATIO_MAX:-2.0}"
     pki=$(make_pki)
     runs=()
+    # One pair may be flown again, once per test, if the secure recorder heard nothing at all from the
+    # relay. Seen once, in a CI run (never in 39 local secure flights): the vehicle flew, but the
+    # recorder's and the relay's participants never completed discovery or the handshake. That is a
+    # lost measurement, not an overhead, and it is printed; a second one fails the test.
+    refly=0
     for ((i = 1; i <= pairs; i++)); do
-      echo "overhead: pair $i of $pairs ($duration s without, then $duration s with security) ..."
-      secure_flight "$run-plain$i" "$duration" SECURITY_DIR=none DOMAIN=65 P_BASE=93
-      secure_flight "$run-secure$i" "$duration" SECURITY_DIR="$pki" DOMAIN=65 P_BASE=93
-      check_flight "$run-secure$i"
-      runs+=("$run-plain$i" "$run-secure$i")
+      tag="$i"; [ "$refly" != 1 ] || tag="${i}b"
+      echo "overhead: pair $tag of $pairs ($duration s without, then $duration s with security) ..."
+      secure_flight "$run-plain$tag" "$duration" SECURITY_DIR=none DOMAIN=65 P_BASE=93
+      secure_flight "$run-secure$tag" "$duration" SECURITY_DIR="$pki" DOMAIN=65 P_BASE=93
+      if [ "$refly" = 0 ] && [ "$(json "$run-secure$tag" 's["relay"]["final_state"]')" = NONE ]; then
+        echo "overhead: pair $tag: the secure recorder heard nothing from the relay in $duration s; its warnings:"
+        grep -E "warn|error" "runs/$run-secure$tag/logs/recorder.log" | head -5 || true
+        echo "overhead: flying pair $i again (allowed once per test)"
+        refly=1; ((i--)); continue
+      fi
+      check_flight "$run-secure$tag"
+      runs+=("$run-plain$tag" "$run-secure$tag")
+      [ "$refly" != 1 ] || refly=2
     done
     out="runs/$run-overhead.json"
     python3 - "$out" "$ratio_max" "${runs[@]}" <<'PY'
