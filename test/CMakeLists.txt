@@ -3,6 +3,7 @@
 include(GoogleTest)
 add_subdirectory(tools/fake_mpc)
 add_subdirectory(tools/udp_pingpong)
+add_subdirectory(tools/dds_pingpong)
 add_subdirectory(tools/rogue)
 foreach(dir IN ITEMS unit integration system fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)

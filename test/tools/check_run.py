@@ -4,7 +4,7 @@ any failed check. Used by the closed-loop integration and system tests.
 
   check_run.py RUN_DIR [--rms-max M] [--max-error-max M] [--rtt-p99-max MS] [--chain-min F]
                [--final-state S] [--states-include A,B] [--states-exclude A,B] [--min-commands N]
-               [--landed] [--drift-max M] [--rejected-min N]
+               [--landed] [--drift-max M] [--rejected-min N] [--gap-max-ms MS]
 """
 import argparse
 import csv
@@ -25,6 +25,7 @@ def main():
     ap.add_argument("--states-include")
     ap.add_argument("--states-exclude")
     ap.add_argument("--min-commands", type=int, default=1)
+    ap.add_argument("--gap-max-ms", type=float, help="longest gap between accepted commands (relay.max_command_gap_ms)")
     ap.add_argument("--landed", action="store_true", help="vehicle ends below 0.3 m")
     ap.add_argument("--drift-max", type=float, help="horizontal drift from first COAST to the end [m]")
     a = ap.parse_args()
@@ -54,6 +55,9 @@ def main():
     if a.chain_min is not None:
         v = s["timing"]["complete_chain_fraction"]
         check("complete timing chain", round(v, 4), v >= a.chain_min, f">= {a.chain_min}")
+    if a.gap_max_ms is not None:
+        v = rel["max_command_gap_ms"]
+        check("longest gap between accepted commands [ms]", round(v, 1), v <= a.gap_max_ms, f"<= {a.gap_max_ms:g}")
     if a.final_state:
         check("relay final state", rel["final_state"], rel["final_state"] == a.final_state, f"== {a.final_state}")
     seq = rel["state_sequence"]

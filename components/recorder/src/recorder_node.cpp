@@ -40,7 +40,6 @@ void RecorderConfig::bind(params::Table& t) {
 
 namespace {
 
-
 const char* relay_state_name(int s) {
   static const char* names[] = {"WAIT", "NOMINAL", "COAST", "FALLBACK", "LAND", "DISARMED"};
   return (s >= 0 && s < 6) ? names[s] : "UNKNOWN";

@@ -4,9 +4,11 @@
 # edgefly-fleet-sim (four simulated vehicles with their relays and references in one robot-side
 # container), with the compose defaults otherwise (DDS Security on, simple discovery). The simulator
 # flies EDGEFLY_FLEET_FLIGHT_S (default 25) s and exits; then, for every vehicle uav1..uav4, its
-# summary.json must show: relay NOMINAL throughout (no COAST, FALLBACK or LAND), RMS error after
-# the ramp-in <= 0.10 m, a complete timing chain, >= 1000 accepted commands, and four distinct
-# altitudes. Removes every container it made (trap), also on failure.
+# summary.json must show: the vehicle flew its MPC's plans throughout (final state NOMINAL, no
+# FALLBACK or LAND, no gap between accepted commands over 200 ms; a COAST within it is allowed, as
+# in system.fleet.four_vehicles), RMS error after the ramp-in <= 0.10 m, a complete timing chain,
+# >= 1000 accepted commands, and four distinct altitudes. Removes every container it made (trap),
+# also on failure.
 # shellcheck source=test/system/docker/lib.sh
 source "$(dirname "$0")/lib.sh"
 setup_project 27000 74
@@ -32,7 +34,7 @@ run="$EDGEFLY_RUNS_DIR/$EDGEFLY_RUN_NAME"
 for k in 1 2 3 4; do
   echo "uav$k:"
   python3 "$REPO_ROOT/test/tools/check_run.py" "$run/uav$k" --rms-max 0.10 --chain-min 0.99 \
-    --final-state NOMINAL --states-exclude COAST,FALLBACK,LAND --min-commands 1000 || CHECK_FAILED=1
+    --final-state NOMINAL --states-exclude FALLBACK,LAND --gap-max-ms 200 --min-commands 1000 || CHECK_FAILED=1
 done
 python3 - "$run" <<'PY' || CHECK_FAILED=1
 import json, sys

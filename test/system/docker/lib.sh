@@ -103,12 +103,14 @@ save_logs() {
   DC_TIMEOUT=60 dc logs --no-color --timestamps > "$WORK/compose.log" 2>&1 || true
   if [ "${1:-}" = show ]; then
     local s
-    for s in discovery mpc "${EXTRA_EDGE_SERVICES[@]}" state-publisher command-relay reference-generator recorder; do
-      echo "--- $s (last 10 lines)"; grep "^${s}_1 " "$WORK/compose.log" | tail -n 10 || true
+    # Every service that logged (compose v1 names them SERVICE_1, v2 SERVICE-1), in order of appearance.
+    for s in $(sed -n 's/^\([a-z0-9-]*\)[_-]1 *|.*/\1/p' "$WORK/compose.log" | awk '!seen[$0]++'); do
+      echo "--- $s (last 10 lines)"; grep -E "^${s}[_-]1 " "$WORK/compose.log" | tail -n 10 || true
     done
-    # The last 10 lines rarely reach back to what went wrong first: the relay's own account.
-    echo "--- command-relay: state changes, rejections, deadline misses (first 25)"
-    grep "^command-relay_1 " "$WORK/compose.log" | grep -E "state [A-Z]+ -> |rejected|deadline" | head -n 25 || true
+    # The last 10 lines rarely reach back to what went wrong first: the relays' own account (the
+    # command relay's, or the fleet simulator's per vehicle).
+    echo "--- relay state changes, rejections, deadline misses (first 25)"
+    grep -E "state [A-Z]+ -> |relay [A-Z]+ -> [A-Z]+|rejected|deadline" "$WORK/compose.log" | head -n 25 || true
   fi
 }
 
