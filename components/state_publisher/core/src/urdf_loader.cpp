@@ -5,6 +5,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <tinyxml.h>  // TinyXML 1: the parser urdfdom itself uses (libtinyxml 2.6)
 #include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
 
@@ -325,16 +326,18 @@ void check_text(const std::string& xml, const std::string& source) {
 // looks for the root. Joints that close a loop (a joint whose child is its own parent, or a chain
 // that returns to its start) make a reference cycle: urdfdom then refuses the file, but the cycle's
 // links are never freed (found by test/fuzz, LeakSanitizer). The joint graph is checked here first,
-// reading each joint the way urdfdom does (its first <parent link=..> and first <child link=..>).
-void check_joint_tree(const tinyxml2::XMLDocument& doc, const std::string& source) {
-  const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
+// reading each joint the way urdfdom does (its first <parent link=..> and first <child link=..>),
+// from a parse by urdfdom's own parser, TinyXML 1: the fuzzer found a malformed file that TinyXML2
+// and TinyXML 1 read into different joint graphs, so a check on TinyXML2's tree missed urdfdom's loop.
+template <class Document>
+void check_joint_tree(const Document& doc, const std::string& source) {
+  const auto* robot = doc.FirstChildElement("robot");
   if (robot == nullptr) return;  // urdfdom refuses that itself, with nothing allocated
   // child link -> (parent link, joint name), one entry per joint
   std::multimap<std::string, std::pair<std::string, std::string>> parent_of;
-  for (const tinyxml2::XMLElement* j = robot->FirstChildElement("joint"); j != nullptr;
-       j = j->NextSiblingElement("joint")) {
-    const tinyxml2::XMLElement* pe = j->FirstChildElement("parent");
-    const tinyxml2::XMLElement* ce = j->FirstChildElement("child");
+  for (const auto* j = robot->FirstChildElement("joint"); j != nullptr; j = j->NextSiblingElement("joint")) {
+    const auto* pe = j->FirstChildElement("parent");
+    const auto* ce = j->FirstChildElement("child");
     const char* parent = pe != nullptr ? pe->Attribute("link") : nullptr;
     const char* child = ce != nullptr ? ce->Attribute("link") : nullptr;
     if (parent == nullptr || child == nullptr) continue;  // urdfdom refuses these before linking
@@ -397,7 +400,13 @@ VehicleParams load_urdf_string(const std::string& xml, const UrdfOptions& option
   if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
     throw UrdfError(source + ": XML parse error: " + doc.ErrorStr() + " (fix the XML syntax)");
   }
-  check_joint_tree(doc, source);
+  TiXmlDocument urdfdom_view;  // what urdfdom will see (it parses with TinyXML 1)
+  urdfdom_view.Parse(xml.c_str());
+  if (urdfdom_view.Error()) {
+    throw UrdfError(source + ": XML parse error (TinyXML, urdfdom's parser): " + urdfdom_view.ErrorDesc() +
+                    " (fix the XML syntax)");
+  }
+  check_joint_tree(urdfdom_view, source);
   const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
   if (!model) {
     throw UrdfError(source + ": urdfdom refused the file (see its log line above; check the XML, the <robot name>, "
