@@ -30,6 +30,8 @@ find_package(spdlog REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(httplib REQUIRED IMPORTED_TARGET cpp-httplib)
+# TinyXML 1: the URDF loader reads the file with the parser urdfdom uses (libtinyxml-dev).
+pkg_check_modules(tinyxml REQUIRED IMPORTED_TARGET tinyxml)
 find_package(Threads REQUIRED)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 

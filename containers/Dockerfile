@@ -67,7 +67,7 @@ LABEL org.opencontainers.image.title="edgefly" \
 # Runtime libraries only (the -dev packages' runtime halves); fastdds-tools = `fastdds discovery`.
 RUN apt-get update -qq \
  && apt-get install -y -qq --no-install-recommends \
-      libfastrtps2.9 libfastcdr1 libceres3 liburdfdom-model3.0 libyaml-cpp0.7 libspdlog1.10 libfmt9 \
+      libfastrtps2.9 libfastcdr1 libceres3 liburdfdom-model3.0 libtinyxml2.6.2v5 libyaml-cpp0.7 libspdlog1.10 libfmt9 \
       libtinyxml2-9 libcpp-httplib0.11 libssl3 libbrotli1 zlib1g fastdds-tools > /dev/null \
  && rm -rf /var/lib/apt/lists/* /var/cache/apt/*.bin /usr/share/doc/* /usr/share/man/*
 RUN groupadd --gid 10001 edgefly \

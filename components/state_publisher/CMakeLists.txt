@@ -13,7 +13,7 @@ add_library(edgefly::vehicle_core ALIAS edgefly_vehicle_core)
 target_include_directories(edgefly_vehicle_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/core/include>)
 target_link_libraries(edgefly_vehicle_core
   PUBLIC edgefly::types edgefly::params Eigen3::Eigen
-  PRIVATE edgefly::urdfdom tinyxml2::tinyxml2 tinyxml edgefly_warnings)
+  PRIVATE edgefly::urdfdom PkgConfig::tinyxml edgefly_warnings)
 set_target_properties(edgefly_vehicle_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 install(TARGETS edgefly_vehicle_core ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 # The shipped airframes, next to the binaries that load them.

@@ -111,10 +111,10 @@ void run(app::Context& ctx, const Config& config) {
     deadline_log.warn(ctx.log(), "no command for {:.0f} ms (deadline) from {}: ownership passes to the next live replica",
                       config.command_deadline_s * 1e3, active.empty() ? "-" : active);
   };
-  // Never called in any run so far: this reader requests AUTOMATIC liveliness (the default), and
-  // Fast DDS 2.9 does not report the MPC writers' MANUAL_BY_TOPIC liveliness to it. Logged if it does.
-  cmd_events.on_liveliness_changed = [&](int alive, int not_alive) {
-    ctx.log().info("command writers: {} alive, {} not alive", alive, not_alive);
+  // Replicas joining and leaving (a dead one leaves at its participant lease, not at once).
+  cmd_events.on_matched = [&](int matched, int was) {
+    m_writers_matched.set(matched);
+    ctx.log().info("MPC command writers matched: {} (was {})", matched, was);
   };
   dds::Reader<edgefly::msg::MpcCommand, edgefly::msg::MpcCommandPubSubType> cmd_reader(
       p, ctx.topic("mpc/command"), cq, [&](const edgefly::msg::MpcCommand& m, const dds::SampleMeta&) {
@@ -173,7 +173,6 @@ void run(app::Context& ctx, const Config& config) {
   std::string last_controller;
   TimeNs unmatched_since_ns = now_mono_ns();
   bool warned_unmatched = false;
-  int last_writers = 0;
   for (long tick = 0; !ctx.shutdown_requested(); ++tick) {
     loop.wait();
     const TimeNs now = now_wall_ns();
@@ -218,12 +217,6 @@ void run(app::Context& ctx, const Config& config) {
     out_writer.write(out);
     // A QoS mismatch (DEADLINE, ownership kind, reliability) fails silently in DDS: say so once.
     const int writers = cmd_reader.matched();
-    if (writers != last_writers) {
-      // Replicas joining and leaving (a dead one leaves at its participant lease, not at once).
-      ctx.log().info("MPC command writers matched: {} (was {})", writers, last_writers);
-      last_writers = writers;
-      m_writers_matched.set(writers);
-    }
     if (writers > 0) {
       unmatched_since_ns = now_mono_ns();
       warned_unmatched = false;

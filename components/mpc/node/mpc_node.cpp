@@ -115,7 +115,6 @@ struct MpcNode::Impl {
   metrics::Histogram& m_solve_us;
   metrics::Gauge& m_delay_s;
   metrics::Gauge& m_cmd_readers;
-  int cmd_readers = 0;  // command readers matched at the last publish (a relay, or none)
   app::RateLimitedLog warn_log{1.0};
 
   edgefly::msg::MpcCommand cmd_msg;  // reused: plan storage allocated once
@@ -155,7 +154,11 @@ struct MpcNode::Impl {
       cq.ownership_strength = config.ownership_strength;
       cq.liveliness_lease_s = config.liveliness_lease_s;
     }
-    cmd_writer = std::make_unique<CommandWriter>(p, ctx.topic("mpc/command"), cq);
+    // A standby replica is only a standby once the relay has matched it: say when that changes.
+    cmd_writer = std::make_unique<CommandWriter>(p, ctx.topic("mpc/command"), cq, [this](int matched, int was) {
+      m_cmd_readers.set(matched);
+      ctx.log().info("{} command reader(s) matched on {} (was {})", matched, ctx.topic("mpc/command"), was);
+    });
     c.metrics()
         .gauge("edgefly_mpc_replica_info", "this replica: controller id, ownership (value = ownership strength)",
                "controller=\"" + config.controller_id + "\",ownership=\"" +
@@ -262,12 +265,6 @@ struct MpcNode::Impl {
     const TimeNs send = now_wall_ns();
     set_send_stamp(send, cmd_msg);
     cmd_writer->write(cmd_msg);
-    // A standby replica is only a standby once the relay has matched it: say when that changes.
-    if (const int readers = cmd_writer->matched(); readers != cmd_readers) {
-      ctx.log().info("{} command reader(s) matched on {} (was {})", readers, cmd_writer->topic(), cmd_readers);
-      cmd_readers = readers;
-      m_cmd_readers.set(readers);
-    }
     InputRejections rejected;
     {
       std::lock_guard<std::mutex> lock(mutex);

@@ -129,24 +129,27 @@ case "$mode" in
     pki=$(make_pki)
     runs=()
     # One pair may be flown again, once per test, if the secure recorder heard nothing at all from the
-    # relay. Seen once, in a CI run (never in 39 local secure flights): the vehicle flew, but the
+    # relay. Seen once, in a CI run (in none of 22 local secure flights): the vehicle flew, but the
     # recorder's and the relay's participants never completed discovery or the handshake. That is a
     # lost measurement, not an overhead, and it is printed; a second one fails the test.
-    refly=0
+    fly_pair() {  # TAG: without, then with security
+      echo "overhead: pair $1 of $pairs ($duration s without, then $duration s with security) ..."
+      secure_flight "$run-plain$1" "$duration" SECURITY_DIR=none DOMAIN=65 P_BASE=93
+      secure_flight "$run-secure$1" "$duration" SECURITY_DIR="$pki" DOMAIN=65 P_BASE=93
+    }
+    reflown=0
     for ((i = 1; i <= pairs; i++)); do
-      tag="$i"; [ "$refly" != 1 ] || tag="${i}b"
-      echo "overhead: pair $tag of $pairs ($duration s without, then $duration s with security) ..."
-      secure_flight "$run-plain$tag" "$duration" SECURITY_DIR=none DOMAIN=65 P_BASE=93
-      secure_flight "$run-secure$tag" "$duration" SECURITY_DIR="$pki" DOMAIN=65 P_BASE=93
-      if [ "$refly" = 0 ] && [ "$(json "$run-secure$tag" 's["relay"]["final_state"]')" = NONE ]; then
+      tag=$i
+      fly_pair "$tag"
+      if [ "$reflown" = 0 ] && [ "$(json "$run-secure$tag" 's["relay"]["final_state"]')" = NONE ]; then
         echo "overhead: pair $tag: the secure recorder heard nothing from the relay in $duration s; its warnings:"
         grep -E "warn|error" "runs/$run-secure$tag/logs/recorder.log" | head -5 || true
         echo "overhead: flying pair $i again (allowed once per test)"
-        refly=1; ((i--)); continue
+        reflown=1 tag="${i}b"
+        fly_pair "$tag"
       fi
       check_flight "$run-secure$tag"
       runs+=("$run-plain$tag" "$run-secure$tag")
-      [ "$refly" != 1 ] || refly=2
     done
     out="runs/$run-overhead.json"
     python3 - "$out" "$ratio_max" "${runs[@]}" <<'PY'

@@ -7,6 +7,7 @@
 #include "edgefly/common/clock.hpp"
 #include "edgefly/common/convert.hpp"
 #include "edgefly/common/dds.hpp"
+#include "edgefly/recorder/stats.hpp"
 
 #include <edgefly/msg/MpcCommandPubSubTypes.h>
 #include <nav_msgs/msg/OdometryPubSubTypes.h>
@@ -17,7 +18,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -32,12 +32,7 @@ using OdomWriter = edgefly::dds::Writer<nav_msgs::msg::Odometry, nav_msgs::msg::
 using OdomReader = edgefly::dds::Reader<nav_msgs::msg::Odometry, nav_msgs::msg::OdometryPubSubType>;
 using CmdWriter = edgefly::dds::Writer<edgefly::msg::MpcCommand, edgefly::msg::MpcCommandPubSubType>;
 using CmdReader = edgefly::dds::Reader<edgefly::msg::MpcCommand, edgefly::msg::MpcCommandPubSubType>;
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
-}
+using edgefly::recorder::percentile;
 
 // The echo: answers every odometry sample with a command carrying its stamp, from the callback.
 // A passive reader of both topics, as the recorder is: it adds a destination to every write and a
@@ -45,11 +40,8 @@ double percentile(std::vector<double> v, double q) {
 [[noreturn]] void listen(const edgefly::dds::ParticipantOptions& options, int nice_value) {
   if (nice_value != 0 && setpriority(PRIO_PROCESS, 0, nice_value) != 0) std::perror("setpriority");
   edgefly::dds::Participant p(options, "edgefly-dds-pingpong-listener");
-  std::atomic<long> n{0};
-  OdomReader odom(p, "rt/pingpong/odometry", edgefly::dds::Qos::state(),
-                  [&](const nav_msgs::msg::Odometry&, const edgefly::dds::SampleMeta&) { n.fetch_add(1); });
-  CmdReader cmd(p, "rt/pingpong/command", edgefly::dds::Qos::command(),
-                [&](const edgefly::msg::MpcCommand&, const edgefly::dds::SampleMeta&) { n.fetch_add(1); });
+  OdomReader odom(p, "rt/pingpong/odometry", edgefly::dds::Qos::state(), nullptr);  // takes, does nothing
+  CmdReader cmd(p, "rt/pingpong/command", edgefly::dds::Qos::command(), nullptr);
   for (;;) pause();
 }
 
@@ -60,10 +52,8 @@ double percentile(std::vector<double> v, double q) {
   cmd.controller_id("pingpong");
   cmd.plan().resize(static_cast<std::size_t>(plan_steps));
   cmd.dt_s(0.01);
-  std::mutex mutex;
   OdomReader in(p, "rt/pingpong/odometry", edgefly::dds::Qos::state(),
-                [&](const nav_msgs::msg::Odometry& m, const edgefly::dds::SampleMeta&) {
-                  std::lock_guard<std::mutex> lock(mutex);
+                [&](const nav_msgs::msg::Odometry& m, const edgefly::dds::SampleMeta&) {  // one listener thread
                   cmd.odom_stamp(m.header().stamp());
                   cmd.odom_receive_stamp(edgefly::convert::to_msg_time(edgefly::now_wall_ns()));
                   cmd.send_stamp(edgefly::convert::to_msg_time(edgefly::now_wall_ns()));

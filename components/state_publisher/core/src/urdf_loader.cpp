@@ -1,12 +1,12 @@
-// Reads a multirotor URDF: urdfdom gives the links, joints and inertials; TinyXML2 reads the
-// <edgefly_multirotor> extension element (urdfdom drops elements it does not know).
+// Reads a multirotor URDF: urdfdom gives the links, joints and inertials; the <edgefly_multirotor>
+// extension element (urdfdom drops elements it does not know) and the joint-graph check read one
+// parse by TinyXML 1, the parser urdfdom itself uses, so both see the document urdfdom will see.
 // Every problem found is reported at once, each naming the element/attribute, the value and the fix.
 #include "edgefly/state_publisher/vehicle_params.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
-#include <tinyxml.h>  // TinyXML 1: the parser urdfdom itself uses (libtinyxml 2.6)
-#include <tinyxml2.h>
+#include <tinyxml.h>  // TinyXML 1 (libtinyxml 2.6), as inside urdfdom
 #include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
@@ -109,10 +109,10 @@ struct ExtensionAttr {
 };
 
 // Reads <edgefly_multirotor .../> into p; spin overrides per rotor link go into spin_override.
-void read_extension(const tinyxml2::XMLDocument& doc, VehicleParams& p, std::map<std::string, int>& spin_override,
+void read_extension(const TiXmlDocument& doc, VehicleParams& p, std::map<std::string, int>& spin_override,
                     std::vector<std::string>& errors) {
-  const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
-  const tinyxml2::XMLElement* ext = robot != nullptr ? robot->FirstChildElement(kExtension) : nullptr;
+  const TiXmlElement* robot = doc.FirstChildElement("robot");
+  const TiXmlElement* ext = robot != nullptr ? robot->FirstChildElement(kExtension) : nullptr;
   if (ext == nullptr) {
     errors.push_back(std::string("<") + kExtension +
                      ">: element missing under <robot> (add e.g. <edgefly_multirotor motor_constant=\"8.54858e-06\" "
@@ -162,7 +162,7 @@ void read_extension(const tinyxml2::XMLDocument& doc, VehicleParams& p, std::map
   }
   // Unknown attributes are typos until proven otherwise: a misspelt optional key would silently
   // fall back to its default.
-  for (const tinyxml2::XMLAttribute* a = ext->FirstAttribute(); a != nullptr; a = a->Next()) {
+  for (const TiXmlAttribute* a = ext->FirstAttribute(); a != nullptr; a = a->Next()) {
     const std::string n = a->Name();
     const bool known = n == "body_drag" || std::any_of(std::begin(attrs), std::end(attrs),
                                                        [&](const ExtensionAttr& k) { return n == k.name; });
@@ -172,7 +172,7 @@ void read_extension(const tinyxml2::XMLDocument& doc, VehicleParams& p, std::map
                        "max_rot_velocity rotor_drag_coefficient body_drag)");
     }
   }
-  for (const tinyxml2::XMLElement* r = ext->FirstChildElement("rotor"); r != nullptr;
+  for (const TiXmlElement* r = ext->FirstChildElement("rotor"); r != nullptr;
        r = r->NextSiblingElement("rotor")) {
     const char* link = r->Attribute("link");
     const char* spin = r->Attribute("spin");
@@ -327,17 +327,16 @@ void check_text(const std::string& xml, const std::string& source) {
 // that returns to its start) make a reference cycle: urdfdom then refuses the file, but the cycle's
 // links are never freed (found by test/fuzz, LeakSanitizer). The joint graph is checked here first,
 // reading each joint the way urdfdom does (its first <parent link=..> and first <child link=..>),
-// from a parse by urdfdom's own parser, TinyXML 1: the fuzzer found a malformed file that TinyXML2
-// and TinyXML 1 read into different joint graphs, so a check on TinyXML2's tree missed urdfdom's loop.
-template <class Document>
-void check_joint_tree(const Document& doc, const std::string& source) {
-  const auto* robot = doc.FirstChildElement("robot");
+// from urdfdom's own parser: the fuzzer found a malformed file that TinyXML2 and TinyXML 1 read into
+// different joint graphs, so a check on a TinyXML2 parse missed the loop urdfdom then leaked.
+void check_joint_tree(const TiXmlDocument& doc, const std::string& source) {
+  const TiXmlElement* robot = doc.FirstChildElement("robot");
   if (robot == nullptr) return;  // urdfdom refuses that itself, with nothing allocated
   // child link -> (parent link, joint name), one entry per joint
   std::multimap<std::string, std::pair<std::string, std::string>> parent_of;
-  for (const auto* j = robot->FirstChildElement("joint"); j != nullptr; j = j->NextSiblingElement("joint")) {
-    const auto* pe = j->FirstChildElement("parent");
-    const auto* ce = j->FirstChildElement("child");
+  for (const TiXmlElement* j = robot->FirstChildElement("joint"); j != nullptr; j = j->NextSiblingElement("joint")) {
+    const TiXmlElement* pe = j->FirstChildElement("parent");
+    const TiXmlElement* ce = j->FirstChildElement("child");
     const char* parent = pe != nullptr ? pe->Attribute("link") : nullptr;
     const char* child = ce != nullptr ? ce->Attribute("link") : nullptr;
     if (parent == nullptr || child == nullptr) continue;  // urdfdom refuses these before linking
@@ -394,19 +393,15 @@ void check_joint_tree(const Document& doc, const std::string& source) {
 
 VehicleParams load_urdf_string(const std::string& xml, const UrdfOptions& options, const std::string& source) {
   check_text(xml, source);
-  // One TinyXML2 parse serves the joint-graph check and the extension element; XML it cannot parse
-  // is refused here, before urdfdom sees it.
-  tinyxml2::XMLDocument doc;
-  if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
-    throw UrdfError(source + ": XML parse error: " + doc.ErrorStr() + " (fix the XML syntax)");
-  }
-  TiXmlDocument urdfdom_view;  // what urdfdom will see (it parses with TinyXML 1)
-  urdfdom_view.Parse(xml.c_str());
-  if (urdfdom_view.Error()) {
-    throw UrdfError(source + ": XML parse error (TinyXML, urdfdom's parser): " + urdfdom_view.ErrorDesc() +
+  // One parse, by urdfdom's parser, serves the joint-graph check and the extension element; XML it
+  // cannot parse is refused here, before urdfdom sees it.
+  TiXmlDocument doc;
+  doc.Parse(xml.c_str());
+  if (doc.Error()) {
+    throw UrdfError(source + ": XML parse error: " + doc.ErrorDesc() + " at line " + std::to_string(doc.ErrorRow()) +
                     " (fix the XML syntax)");
   }
-  check_joint_tree(urdfdom_view, source);
+  check_joint_tree(doc, source);
   const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
   if (!model) {
     throw UrdfError(source + ": urdfdom refused the file (see its log line above; check the XML, the <robot name>, "

@@ -21,6 +21,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
+#include <utility>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -122,6 +123,10 @@ struct Qos {
 eprosima::fastdds::dds::DataWriterQos writer_qos(const Qos& q);
 eprosima::fastdds::dds::DataReaderQos reader_qos(const Qos& q);
 
+/// Called from the DDS listener thread when the number of matched peers changes (a replica joining,
+/// or leaving at the end of its participant lease).
+using MatchCallback = std::function<void(int matched, int was)>;
+
 /// Counts matched peers and lets a caller wait for them (used by writers and readers alike).
 class MatchTracker {
  public:
@@ -139,7 +144,9 @@ class MatchTracker {
 template <class Msg, class PubSubType>
 class Writer : private eprosima::fastdds::dds::DataWriterListener {
  public:
-  Writer(Participant& participant, const std::string& topic, const Qos& qos = Qos::state()) : topic_(topic) {
+  Writer(Participant& participant, const std::string& topic, const Qos& qos = Qos::state(),
+         MatchCallback on_matched = {})
+      : topic_(topic), on_matched_(std::move(on_matched)) {
     writer_ = participant.publisher()->create_datawriter(participant.topic<PubSubType>(topic), writer_qos(qos), this);
     if (!writer_)
       throw std::runtime_error("DDS: cannot create a writer on " + topic +
@@ -163,9 +170,11 @@ class Writer : private eprosima::fastdds::dds::DataWriterListener {
   void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
                               const eprosima::fastdds::dds::PublicationMatchedStatus& s) override {
     match_.update(s.current_count);
+    if (on_matched_) on_matched_(s.current_count, s.current_count - s.current_count_change);
   }
 
   std::string topic_;
+  MatchCallback on_matched_;
   Participant* participant_ = nullptr;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
   MatchTracker match_;
@@ -178,10 +187,10 @@ struct SampleMeta {
   std::int32_t ownership_strength = 0;
 };
 
-/// Events other than data (deadline missed, liveliness lost/regained, match changes).
+/// Events other than data.
 struct ReaderEvents {
   std::function<void()> on_deadline_missed;
-  std::function<void(int alive, int not_alive)> on_liveliness_changed;
+  MatchCallback on_matched;
 };
 
 /// Calls on_data from the DDS listener thread for every valid sample taken.
@@ -230,14 +239,11 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
   void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
                                const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
     match_.update(s.current_count);
+    if (events_.on_matched) events_.on_matched(s.current_count, s.current_count - s.current_count_change);
   }
   void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader*,
                                     const eprosima::fastdds::dds::RequestedDeadlineMissedStatus&) override {
     if (events_.on_deadline_missed) events_.on_deadline_missed();
-  }
-  void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
-                             const eprosima::fastdds::dds::LivelinessChangedStatus& s) override {
-    if (events_.on_liveliness_changed) events_.on_liveliness_changed(s.alive_count, s.not_alive_count);
   }
 
   std::string topic_;
