@@ -36,10 +36,14 @@ foreach(pkg IN LISTS all_packages)
   else()
     set(flags "")
   endif()
+  # -t: fastddsgen preprocesses every IDL file, its #includes too, into <tmp>/<Name>.idl.cc, by
+  # default in /tmp/: two runs at once (packages that include the same file, in one parallel build
+  # or in two builds on one machine) overwrite each other's file and generate from the wrong or an
+  # empty one ("mismatched input '<EOF>'", or a header that includes another tree's Time.h).
   add_custom_command(
     OUTPUT ${out_of_${pkg}}
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_root}/${pkg}/msg
-    COMMAND ${FASTDDSGEN} -cs -replace ${flags} -I ${CMAKE_CURRENT_SOURCE_DIR}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_root}/${pkg}/msg ${gen_root}/tmp/${pkg}
+    COMMAND ${FASTDDSGEN} -cs -replace ${flags} -t ${gen_root}/tmp/${pkg} -I ${CMAKE_CURRENT_SOURCE_DIR}
             -d ${gen_root}/${pkg}/msg ${idl_of_${pkg}}
     DEPENDS ${all_idl}
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
