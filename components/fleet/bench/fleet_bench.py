@@ -155,7 +155,8 @@ def evaluate(a, n, sim_j, mpc_j, cpu):
         row = {"ns": ns, "cycles": d["cycles"], "misses": d["misses"], "late": d["late"], "missed": d["missed"],
                "miss_fraction": d["miss_fraction"], "t_exec_median_ms": t["t_exec_ms"]["median"],
                "t_exec_p99_ms": t["t_exec_ms"]["p99"], "rtt_median_ms": t["rtt_ms"]["median"],
-               "rtt_p99_ms": t["rtt_ms"]["p99"], "solve_median_ms": t["solve_ms"]["median"],
+               "rtt_p99_ms": t["rtt_ms"]["p99"], "rtt_samples": t["rtt_ms"]["count"],
+               "solve_median_ms": t["solve_ms"]["median"],
                "solve_p99_ms": t["solve_ms"]["p99"], "rms_after_ramp_m": tr["rms_error_after_ramp_m"],
                "samples_after_ramp": tr["samples_after_ramp"], "final_state": rel["final_state"],
                "states": rel["state_sequence"], "max_command_gap_ms": rel["max_command_gap_ms"],
@@ -164,20 +165,25 @@ def evaluate(a, n, sim_j, mpc_j, cpu):
         row["rate_ok"] = d["expected_cycles"] > 0 and d["cycles"] >= 0.99 * d["expected_cycles"]
         row["ok"] = (row["rate_ok"] and d["miss_fraction"] < a.max_miss and rel["final_state"] == "NOMINAL"
                      and not ({"FALLBACK", "LAND", "DISARMED"} & set(rel["state_sequence"]))
-                     and tr["samples_after_ramp"] > 0 and tr["rms_error_after_ramp_m"] <= a.rms_max)
+                     and tr["samples_after_ramp"] > 0 and tr["rms_error_after_ramp_m"] is not None
+                     and tr["rms_error_after_ramp_m"] <= a.rms_max)
         vehicles.append(row)
 
     def worst(key):
         vals = [v[key] for v in vehicles if v[key] is not None]
         return max(vals) if vals else None
 
+    def median(key):  # a vehicle with no sample has null figures (summary.json): not in the median
+        vals = [v[key] for v in vehicles if v[key] is not None]
+        return statistics.median(vals) if vals else None
+
     total_cycles = sum(v["cycles"] for v in vehicles)
     total_misses = sum(v["misses"] for v in vehicles)
     proc = sim_j.get("process", {})
     return {"vehicles": n, "ok": all(v["ok"] for v in vehicles), "vehicles_ok": sum(v["ok"] for v in vehicles),
-            "t_exec_median_ms": statistics.median(v["t_exec_median_ms"] for v in vehicles),
+            "t_exec_median_ms": median("t_exec_median_ms"),
             "t_exec_p99_ms_worst": worst("t_exec_p99_ms"),
-            "rtt_median_ms": statistics.median(v["rtt_median_ms"] for v in vehicles),
+            "rtt_median_ms": median("rtt_median_ms"),
             "rtt_p99_ms_worst": worst("rtt_p99_ms"),
             "deadline_misses": total_misses, "cycles": total_cycles,
             "miss_fraction": total_misses / total_cycles if total_cycles else 1.0,

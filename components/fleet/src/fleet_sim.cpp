@@ -7,6 +7,8 @@
 #include "edgefly/common/convert.hpp"
 #include "edgefly/fleet/deadline_monitor.hpp"
 #include "edgefly/recorder/stats.hpp"
+#include "edgefly/recorder/summary.hpp"
+#include "edgefly/recorder/summary_json.hpp"
 #include "edgefly/reference_generator/trajectory.hpp"
 
 #include <edgefly/msg/LoopTimingPubSubTypes.h>
@@ -76,11 +78,7 @@ struct Series {
   }
 };
 
-nlohmann::json stats_json(const std::vector<double>& v) {
-  const auto s = recorder::summarize(v);
-  return {{"count", s.count}, {"mean", s.mean}, {"median", s.median}, {"p99", s.p99}, {"max", s.max},
-          {"min", s.min}, {"rms", s.rms}};
-}
+nlohmann::json stats_json(const std::vector<double>& v) { return recorder::stats_json(recorder::summarize(v)); }
 
 using OdomWriter = dds::Writer<nav_msgs::msg::Odometry, nav_msgs::msg::OdometryPubSubType>;
 using RefWriter = dds::Writer<trajectory_msgs::msg::MultiDOFJointTrajectory,
@@ -108,7 +106,7 @@ struct FleetSim::Impl {
     std::optional<TimeNs> t0_ns;            // trajectory clock start (wall)
     std::optional<TimeNs> first_command_ns;
     std::optional<TimeNs> last_accepted_ns;
-    double max_gap_ms = 0.0;
+    recorder::GapStats gap;  // between accepted commands in the statistics window
     double window_s = 0.0;                  // [s] length of the statistics window (first command + warm-up .. end)
     relay::RelayState last_state = relay::RelayState::kWait;
     std::vector<std::string> state_sequence{"WAIT"};
@@ -283,7 +281,7 @@ struct FleetSim::Impl {
     }
     if (!s.first_command_ns) s.first_command_ns = now;
     const bool window = in_window(s, now);
-    if (window && s.last_accepted_ns) s.max_gap_ms = std::max(s.max_gap_ms, ns_to_s(now - *s.last_accepted_ns) * 1e3);
+    if (window && s.last_accepted_ns) s.gap.add(ns_to_s(now - *s.last_accepted_ns) * 1e3);
     s.last_accepted_ns = now;
     s.controllers.insert(cmd.controller_id);
     if (!r.timing) return;
@@ -291,8 +289,7 @@ struct FleetSim::Impl {
     s.deadline.on_command(cmd.odom_stamp_ns, now);
     if (window) {
       ++s.timed;
-      if (std::isfinite(t.t_ttre_ms) && std::isfinite(t.t_exec_ms) && std::isfinite(t.t_tter_ms) && std::isfinite(t.rtt_ms))
-        ++s.complete;
+      if (recorder::chain_complete(t.t_ttre_ms, t.t_exec_ms, t.t_tter_ms, t.rtt_ms)) ++s.complete;
       s.rtt.add(t.rtt_ms);
       s.exec.add(t.t_exec_ms);
       s.ttre.add(t.t_ttre_ms);
@@ -464,6 +461,7 @@ struct FleetSim::Impl {
   nlohmann::json vehicle_summary(Sim& s) {
     const auto& c = s.relay.counters();
     const auto e = recorder::summarize(s.err.v), ea = recorder::summarize(s.err_after.v);
+    const auto chain = recorder::chain_fraction(s.timed, s.complete);
     std::set<std::string> visited(s.state_sequence.begin(), s.state_sequence.end());
     const auto& d = s.deadline.counts();
     nlohmann::json j;
@@ -475,7 +473,7 @@ struct FleetSim::Impl {
     j["timing"] = {{"rtt_ms", stats_json(s.rtt.v)}, {"t_ttre_ms", stats_json(s.ttre.v)},
                    {"t_exec_ms", stats_json(s.exec.v)}, {"t_tter_ms", stats_json(s.tter.v)},
                    {"solve_ms", stats_json(s.solve.v)}, {"commands_seen", s.timed}, {"commands_timed", s.complete},
-                   {"complete_chain_fraction", s.timed == 0 ? 0.0 : static_cast<double>(s.complete) / static_cast<double>(s.timed)},
+                   {"complete_chain_fraction", chain.fraction},
                    {"warmup_s", config.stats_warmup_s}};
     j["deadline"] = {{"period_ms", ns_to_s(period_ns) * 1e3}, {"cycles", d.cycles}, {"on_time", d.on_time},
                      {"late", d.late}, {"missed", d.missed}, {"misses", d.misses()}, {"miss_fraction", d.miss_fraction()},
@@ -495,7 +493,8 @@ struct FleetSim::Impl {
                                 {"coverage", c.rejected_by(relay::RejectReason::kCoverage)}}},
                   {"controller_switches", s.relay.controller_switches()},
                   {"active_controllers", std::vector<std::string>(s.controllers.begin(), s.controllers.end())},
-                  {"max_command_gap_ms", s.max_gap_ms}};
+                  {"max_command_gap_ms", s.gap.max_ms},
+                  {"command_gap_intervals", s.gap.intervals}};
     j["vehicle"] = {{"commands_rejected", s.cmd_rejected_by_vehicle}, {"state_resets", s.vehicle.state_resets()}};
     return j;
   }

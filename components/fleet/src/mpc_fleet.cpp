@@ -7,6 +7,7 @@
 #include "edgefly/fleet/ready_queue.hpp"
 #include "edgefly/fleet/rtt_filter.hpp"
 #include "edgefly/recorder/stats.hpp"
+#include "edgefly/recorder/summary_json.hpp"
 
 #include <edgefly/msg/LoopTimingPubSubTypes.h>
 #include <edgefly/msg/MpcCommandPubSubTypes.h>
@@ -65,10 +66,7 @@ struct Series {
   }
 };
 
-nlohmann::json stats_json(const Series& s) {
-  const auto st = recorder::summarize(s.v);
-  return {{"count", st.count}, {"mean", st.mean}, {"median", st.median}, {"p99", st.p99}, {"max", st.max}};
-}
+nlohmann::json stats_json(const Series& s) { return recorder::stats_json(recorder::summarize(s.v)); }
 
 // Solves per MpcCommand.status, by name.
 nlohmann::json status_json(const std::array<std::uint64_t, 3>& counts) {

@@ -11,6 +11,7 @@
 // over all steps).
 #include <edgefly/mpc/controller.hpp>
 #include <edgefly/mpc/riccati_solver.hpp>
+#include <edgefly/recorder/stats.hpp>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -69,20 +70,12 @@ struct Plant {
   }
 };
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const auto hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
-
 struct Row {
   std::string backend, scenario;
   int horizon = 0, steps = 0;
   double median_us = 0, p99_us = 0, max_us = 0, mean_iterations = 0, max_defect = 0;
-  double input_err_median = 0, input_err_p99 = 0, input_err_max = 0;
+  double input_err_median = 0, input_err_p99 = 0, input_err_max = 0;  // NaN when every plan was a safe plan
+  std::size_t input_err_samples = 0;                                   // plans the first-input error is over
   double saturated_fraction = 0, tracking_rms_m = 0;
   int safe_plans = 0, max_iteration_plans = 0, reference_not_converged = 0;
   double reference_kkt_max = 0;  // largest projected gradient of the reference solves (problem.cpp, independent of riccati)
@@ -152,13 +145,15 @@ Row run(const std::string& backend, const std::string& scenario, int horizon, in
     const double e = (plant.x.segment<3>(kPx) - ref_fn(ns_to_s(plant.t_ns)).p_W).norm();
     se += e * e;
   }
-  row.median_us = percentile(times, 0.5);
-  row.p99_us = percentile(times, 0.99);
-  row.max_us = *std::max_element(times.begin(), times.end());
+  const recorder::Stats ts = recorder::summarize(times), es = recorder::summarize(errs);
+  row.median_us = ts.median;
+  row.p99_us = ts.p99;
+  row.max_us = ts.max;
   row.mean_iterations = iters / steps;
-  row.input_err_median = percentile(errs, 0.5);
-  row.input_err_p99 = percentile(errs, 0.99);
-  row.input_err_max = errs.empty() ? 0.0 : *std::max_element(errs.begin(), errs.end());
+  row.input_err_median = es.median;
+  row.input_err_p99 = es.p99;
+  row.input_err_max = es.max;
+  row.input_err_samples = es.count;
   row.saturated_fraction = static_cast<double>(saturated) / steps;
   row.tracking_rms_m = std::sqrt(se / steps);
   return row;
@@ -208,7 +203,8 @@ int main(int argc, char** argv) {
         out.push_back({{"backend", r.backend}, {"scenario", r.scenario}, {"horizon_steps", r.horizon},
                        {"steps", r.steps}, {"solve_time_us", {{"median", r.median_us}, {"p99", r.p99_us}, {"max", r.max_us}}},
                        {"mean_iterations", r.mean_iterations}, {"max_defect", r.max_defect},
-                       {"first_input_error", {{"median", r.input_err_median}, {"p99", r.input_err_p99}, {"max", r.input_err_max}}},
+                       {"first_input_error", {{"count", r.input_err_samples}, {"median", r.input_err_median},
+                                                {"p99", r.input_err_p99}, {"max", r.input_err_max}}},
                        {"saturated_fraction", r.saturated_fraction}, {"tracking_rms_m", r.tracking_rms_m},
                        {"safe_plans", r.safe_plans}, {"max_iteration_plans", r.max_iteration_plans},
                        {"reference_not_converged", r.reference_not_converged},

@@ -4,6 +4,8 @@
 #include "edgefly/common/convert.hpp"
 #include "edgefly/recorder/cpu.hpp"
 #include "edgefly/recorder/stats.hpp"
+#include "edgefly/recorder/summary.hpp"
+#include "edgefly/recorder/summary_json.hpp"
 
 #include <edgefly/msg/LoopTimingPubSubTypes.h>
 #include <edgefly/msg/MpcCommandPubSubTypes.h>
@@ -51,11 +53,6 @@ std::vector<std::string> split(const std::string& s, char sep) {
   for (std::string item; std::getline(ss, item, sep);)
     if (!item.empty()) out.push_back(item);
   return out;
-}
-
-nlohmann::json to_json(const Stats& s) {
-  return {{"count", s.count}, {"mean", s.mean}, {"median", s.median}, {"p99", s.p99}, {"max", s.max},
-          {"min", s.min}, {"rms", s.rms}};
 }
 
 /// A CSV file written as samples arrive (each line complete, so a killed run still leaves data).
@@ -218,9 +215,8 @@ struct RecorderNode::Impl {
                           m.t_exec_ms(), m.t_tter_ms(), m.rtt_ms(), m.solve_ms(), m.clock_offset_ms(),
                           m.offset_exact() ? 1 : 0);
           std::lock_guard<std::mutex> lock(mutex);
-          const bool complete = std::isfinite(m.t_ttre_ms()) && std::isfinite(m.t_exec_ms()) &&
-                                std::isfinite(m.t_tter_ms()) && std::isfinite(m.rtt_ms());
-          if (complete) timed_commands.emplace(m.controller_id(), m.seq());
+          if (chain_complete(m.t_ttre_ms(), m.t_exec_ms(), m.t_tter_ms(), m.rtt_ms()))
+            timed_commands.emplace(m.controller_id(), m.seq());
           rtt.push_back(m.rtt_ms());
           ttre.push_back(m.t_ttre_ms());
           exec.push_back(m.t_exec_ms());
@@ -323,34 +319,24 @@ struct RecorderNode::Impl {
     nlohmann::json j;
     j["namespace"] = ctx.ns();
     j["duration_s"] = ctx.elapsed_s();
-    // Tracking: reference at each odometry stamp (nearest preview grid point at or after it).
-    std::vector<double> err, err_settled;
+    // Tracking: reference at each odometry stamp (nearest preview grid point at or after it, within 20 ms).
+    const Tracking tr = tracking_errors(odom, ref, first_ref_ns, config.settle_s, 20'000'000);
     std::ofstream track(dir / "tracking.csv");
     track << "t_s,x_m,y_m,z_m,x_ref_m,y_ref_m,z_ref_m,error_m\n";
-    for (const auto& [t, p] : odom) {
-      auto it = ref.lower_bound(t);
-      if (it == ref.end() || it->first - t > 20'000'000) continue;  // no reference within 20 ms
-      const double e = (it->second - p).norm();
-      err.push_back(e);
-      if (first_ref_ns && ns_to_s(t - first_ref_ns) >= config.settle_s) err_settled.push_back(e);
-      track << rel_s(t) << "," << p.x() << "," << p.y() << "," << p.z() << "," << it->second.x() << ","
-            << it->second.y() << "," << it->second.z() << "," << e << "\n";
-    }
-    const Stats es = summarize(err), ess = summarize(err_settled);
+    for (const auto& pt : tr.points)
+      track << rel_s(pt.t_ns) << "," << pt.p_W.x() << "," << pt.p_W.y() << "," << pt.p_W.z() << "," << pt.ref_W.x()
+            << "," << pt.ref_W.y() << "," << pt.ref_W.z() << "," << pt.error_m << "\n";
+    const Stats &es = tr.error_m, &ess = tr.error_after_settle_m;
     j["tracking"] = {{"samples", es.count}, {"rms_error_m", es.rms}, {"max_error_m", es.max},
-                     {"rms_error_after_ramp_m", ess.rms}, {"max_error_after_ramp_m", ess.max},
-                     {"settle_s", config.settle_s}};
-    double max_gap_ms = 0.0;
-    for (std::size_t i = 1; i < timing_arrivals.size(); ++i)
-      max_gap_ms = std::max(max_gap_ms, ns_to_s(timing_arrivals[i] - timing_arrivals[i - 1]) * 1e3);
-    std::size_t complete = 0;
-    for (const auto& c : commands_seen) complete += timed_commands.count(c);
-    j["timing"] = {{"rtt_ms", to_json(summarize(rtt))}, {"t_ttre_ms", to_json(summarize(ttre))},
-                   {"t_exec_ms", to_json(summarize(exec))}, {"t_tter_ms", to_json(summarize(tter))},
-                   {"solve_ms", to_json(summarize(solve))},
-                   {"commands_seen", commands_seen.size()}, {"commands_timed", complete},
-                   {"complete_chain_fraction",
-                    commands_seen.empty() ? 0.0 : static_cast<double>(complete) / static_cast<double>(commands_seen.size())}};
+                     {"samples_after_ramp", ess.count}, {"rms_error_after_ramp_m", ess.rms},
+                     {"max_error_after_ramp_m", ess.max}, {"settle_s", config.settle_s}};
+    const GapStats gap = max_gap(timing_arrivals);
+    const ChainStats chain = chain_fraction(commands_seen, timed_commands);
+    j["timing"] = {{"rtt_ms", stats_json(summarize(rtt))}, {"t_ttre_ms", stats_json(summarize(ttre))},
+                   {"t_exec_ms", stats_json(summarize(exec))}, {"t_tter_ms", stats_json(summarize(tter))},
+                   {"solve_ms", stats_json(summarize(solve))},
+                   {"commands_seen", chain.commands}, {"commands_timed", chain.complete},
+                   {"complete_chain_fraction", chain.fraction}};
     nlohmann::json relay;
     relay["states_visited"] = std::vector<std::string>(states_visited.begin(), states_visited.end());
     relay["state_sequence"] = state_sequence;
@@ -363,15 +349,16 @@ struct RecorderNode::Impl {
                          {"coverage", have_status ? last_status.rejected_coverage() : 0}};
     relay["controller_switches"] = have_status ? last_status.controller_switches() : 0;
     relay["active_controllers"] = std::vector<std::string>(controllers.begin(), controllers.end());
-    relay["max_command_gap_ms"] = max_gap_ms;
+    relay["max_command_gap_ms"] = gap.max_ms;
+    relay["command_gap_intervals"] = gap.intervals;
     j["relay"] = relay;
-    double it_mean = 0.0;
-    for (double v : iterations) it_mean += v / static_cast<double>(iterations.size());
+    const Stats its = summarize(iterations);
     // Solves of every replica in the recording window, from the diagnostics' cumulative counters
     // (published every diagnostics_every solves, so the ends are exact to that many).
     std::uint64_t solves = 0;
     for (const auto& [id, span] : solve_span) solves += span.second - span.first + 1;
-    j["mpc"] = {{"solves", solves}, {"iterations_mean", it_mean}, {"status_counts", status_counts}};
+    j["mpc"] = {{"solves", solves}, {"iterations_mean", its.mean}, {"iterations_samples", its.count},
+                {"status_counts", status_counts}};
     nlohmann::json cpu = nlohmann::json::object();
     for (const auto& src : cpu_sources) {
       const Stats us = summarize(src.us), sy = summarize(src.sy);

@@ -139,21 +139,27 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the last replies
       std::lock_guard<std::mutex> lock(mutex);
       const int lost = samples - received.load();
-      const double rtt_med = percentile(rtt_us, 0.5), rtt_p99 = percentile(rtt_us, 0.99);
-      const double out_med = percentile(out_us, 0.5), back_med = percentile(back_us, 0.5);
-      std::printf("Fast DDS ping-pong (%s, Odometry out, MpcCommand with %d steps back, %d listener(s)), %d round trips "
-                  "at %.0f Hz:\n", options.transport.c_str(), plan_steps, listeners, samples, rate_hz);
-      std::printf("  out (odometry) median %.1f us, p99 %.1f us\n", out_med, percentile(out_us, 0.99));
-      std::printf("  back (command) median %.1f us, p99 %.1f us\n", back_med, percentile(back_us, 0.99));
-      std::printf("  round trip median %.1f us, p99 %.1f us, max %.1f us, lost %d\n", rtt_med, rtt_p99,
-                  percentile(rtt_us, 1.0), lost);
-      if (!json.empty()) {
-        std::ofstream f(json);
-        f << "{\"transport\": \"" << options.transport << "\", \"plan_steps\": " << plan_steps
-          << ", \"listeners\": " << listeners
-          << ", \"samples\": " << samples << ", \"lost\": " << lost << ", \"median_us\": " << rtt_med
-          << ", \"p99_us\": " << rtt_p99 << ", \"out_median_us\": " << out_med << ", \"back_median_us\": " << back_med
-          << ", \"hops_median_sum_us\": " << out_med + back_med << "}\n";
+      if (rtt_us.empty()) {  // no round trip: no latency figure (and none is written as 0)
+        std::fprintf(stderr, "edgefly-dds-pingpong: none of %d odometry samples came back (the echo matched; is it alive?)\n",
+                     samples);
+        rc = 1;
+      } else {
+        const double rtt_med = percentile(rtt_us, 0.5), rtt_p99 = percentile(rtt_us, 0.99);
+        const double out_med = percentile(out_us, 0.5), back_med = percentile(back_us, 0.5);
+        std::printf("Fast DDS ping-pong (%s, Odometry out, MpcCommand with %d steps back, %d listener(s)), %d round trips "
+                    "at %.0f Hz:\n", options.transport.c_str(), plan_steps, listeners, samples, rate_hz);
+        std::printf("  out (odometry) median %.1f us, p99 %.1f us\n", out_med, percentile(out_us, 0.99));
+        std::printf("  back (command) median %.1f us, p99 %.1f us\n", back_med, percentile(back_us, 0.99));
+        std::printf("  round trip median %.1f us, p99 %.1f us, max %.1f us, lost %d\n", rtt_med, rtt_p99,
+                    percentile(rtt_us, 1.0), lost);
+        if (!json.empty()) {
+          std::ofstream f(json);
+          f << "{\"transport\": \"" << options.transport << "\", \"plan_steps\": " << plan_steps
+            << ", \"listeners\": " << listeners
+            << ", \"samples\": " << samples << ", \"lost\": " << lost << ", \"median_us\": " << rtt_med
+            << ", \"p99_us\": " << rtt_p99 << ", \"out_median_us\": " << out_med << ", \"back_median_us\": " << back_med
+            << ", \"hops_median_sum_us\": " << out_med + back_med << "}\n";
+        }
       }
     }
   }

@@ -163,8 +163,12 @@ ResidualStats prediction_stats(const AlignedFlight& flight, const ParamVec& thet
       }
     st.count += steps;
   }
-  for (int c = 0; c < kNy; ++c)
-    st.rms[static_cast<std::size_t>(c)] = st.count ? std::sqrt(sum_sq[static_cast<std::size_t>(c)] / st.count) : 0.0;
+  // No prediction point: no error figure (NaN, written as null beside "samples": 0), never 0.
+  for (int c = 0; c < kNy; ++c) {
+    const auto u = static_cast<std::size_t>(c);
+    st.rms[u] = st.count ? std::sqrt(sum_sq[u] / static_cast<double>(st.count)) : std::nan("");
+    if (!st.count) st.max_abs[u] = std::nan("");
+  }
   return st;
 }
 
@@ -317,6 +321,7 @@ std::string report_json(const FitResult& r, int M) {
   const auto stats = [](const ResidualStats& st) {
     json j;
     for (int c = 0; c < kNy; ++c) j[kChannelNames[c]] = st.rms[static_cast<std::size_t>(c)];
+    j["samples"] = st.count;  // prediction points per channel the RMS is over
     return j;
   };
   json j;

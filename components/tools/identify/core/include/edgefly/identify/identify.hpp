@@ -46,7 +46,8 @@ ParamVec to_vector(const mpc::Params& p);
 /// `base` with the model constants replaced by theta.
 mpc::Params with_model(mpc::Params base, const ParamVec& theta);
 
-/// RMS of the unweighted prediction error per channel (vx, vy, vz [m/s], roll, pitch [rad]).
+/// RMS of the unweighted prediction error per channel (vx, vy, vz [m/s], roll, pitch [rad]); NaN
+/// (rms and max_abs) when count == 0.
 struct ResidualStats {
   std::array<double, kNy> rms{};
   std::array<double, kNy> max_abs{};
