@@ -34,21 +34,34 @@ class Gauge {
 /// Cumulative histogram with fixed bucket upper bounds (seconds, milliseconds, ... as named).
 class Histogram {
  public:
+  /// upper_bounds: finite and strictly increasing (else std::invalid_argument); +Inf is implicit.
   explicit Histogram(std::vector<double> upper_bounds);
+  /// Counts v in the first bucket whose bound is >= v. NaN is refused (counted in nan_refused()).
   void observe(double v);
   std::string render(const std::string& name, const std::string& labels) const;
+  std::uint64_t nan_refused() const { return nan_.load(std::memory_order_relaxed); }
 
  private:
   std::vector<double> bounds_;
   std::unique_ptr<std::atomic<std::uint64_t>[]> counts_;
   std::atomic<std::uint64_t> count_{0};
   std::atomic<double> sum_{0.0};
+  std::atomic<std::uint64_t> nan_{0};
 };
+
+/// A sample value as the text format writes it: shortest round-trip decimal, NaN, +Inf, -Inf.
+std::string format_value(double v);
+/// A label value with backslash, double quote and line feed escaped (the text format's rule).
+std::string escape_label_value(const std::string& value);
+/// name="value", the value escaped: build a series' labels with it.
+std::string label(const std::string& name, const std::string& value);
 
 /// Owns every metric of a process; metrics live as long as the registry (stable addresses).
 class Registry {
  public:
-  /// const_labels go on every series, e.g. {{"vehicle","uav1"},{"component","mpc"}}.
+  /// const_labels go on every series, e.g. {{"vehicle","uav1"},{"component","mpc"}} (values escaped).
+  /// `labels` of a metric are written as given: build them with label(). One name has one type
+  /// (std::logic_error otherwise); render() writes each name's series together under one HELP/TYPE.
   explicit Registry(std::vector<std::pair<std::string, std::string>> const_labels = {});
   ~Registry();
 
@@ -60,6 +73,7 @@ class Registry {
 
  private:
   struct Entry;
+  void check_type(const std::string& name, const std::string& type) const;  // mutex_ held
   std::string const_labels_;
   mutable std::mutex mutex_;
   std::vector<std::unique_ptr<Entry>> entries_;
