@@ -15,12 +15,17 @@ std::uint64_t fnv1a64(std::string_view bytes) {
   return h;
 }
 
+std::uint64_t host_id_from_boot_id(std::string_view id) {
+  while (!id.empty() && (id.back() == '\n' || id.back() == '\r' || id.back() == ' ' || id.back() == '\t'))
+    id.remove_suffix(1);
+  return id.empty() ? 0 : fnv1a64(id);
+}
+
 std::uint64_t host_id() {
   std::ifstream f("/proc/sys/kernel/random/boot_id");
   std::string id;
   if (!f || !std::getline(f, id)) return 0;
-  while (!id.empty() && (id.back() == '\n' || id.back() == '\r' || id.back() == ' ')) id.pop_back();
-  return id.empty() ? 0 : fnv1a64(id);
+  return host_id_from_boot_id(id);
 }
 
 }  // namespace edgefly

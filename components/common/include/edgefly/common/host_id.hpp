@@ -13,5 +13,7 @@ std::uint64_t fnv1a64(std::string_view bytes);
 /// FNV-1a 64 of /proc/sys/kernel/random/boot_id (trailing whitespace stripped): equal for every
 /// process, network namespace and container on one booted kernel. 0 if unreadable; 0 never matches.
 std::uint64_t host_id();
+/// The host id of a boot id's text as read from that file (trailing whitespace stripped); 0 if empty.
+std::uint64_t host_id_from_boot_id(std::string_view boot_id);
 
 }  // namespace edgefly
