@@ -11,7 +11,9 @@
 #include <atomic>
 #include <cmath>
 #include <stdexcept>
+#include <optional>
 #include <thread>
+#include <vector>
 
 namespace edgefly::fleet {
 namespace {
@@ -127,28 +129,73 @@ TEST(FleetReadyQueue, ServesEarliestDeadlineFirst) {
   EXPECT_FALSE(q.pop(std::chrono::milliseconds(1)).has_value());
 }
 
-TEST(FleetReadyQueue, CloseWakesABlockedWorker) {
-  ReadyQueue q(1);
-  std::atomic<bool> returned{false};
-  std::thread t([&] {
-    EXPECT_FALSE(q.pop(std::chrono::seconds(10)).has_value());
-    returned = true;
-  });
-  std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  q.close();
-  t.join();
-  EXPECT_TRUE(returned);
-  EXPECT_FALSE(q.push(0, 1));
+// The wake-up tests: a worker blocked in pop() with a 10 s timeout must return because of the push
+// or close, within 1 s of it. (condition_variable::wait_for re-checks its predicate at the timeout,
+// so without a notify the pop still returns the item, 10 s later: only the time tells them apart.)
+using Clock = std::chrono::steady_clock;
+constexpr auto kPopTimeout = std::chrono::seconds(10);
+constexpr double kWakeBound_ms = 1000.0;
+double ms_between(Clock::time_point from, Clock::time_point to) {
+  return std::chrono::duration<double, std::milli>(to - from).count();
 }
+
+// Starts `n` workers blocked in pop(); each records what it got and when it returned.
+struct Workers {
+  ReadyQueue& q;
+  std::vector<std::optional<int>> got;
+  std::vector<Clock::time_point> returned;
+  std::vector<std::thread> threads;
+  std::atomic<int> started{0};
+  Workers(ReadyQueue& queue, int n) : q(queue), got(n), returned(n) {
+    for (int i = 0; i < n; ++i)
+      threads.emplace_back([this, i] {
+        started.fetch_add(1);
+        got[i] = q.pop(kPopTimeout);
+        returned[i] = Clock::now();
+      });
+    while (started.load() < n) std::this_thread::yield();
+    // No event says "blocked in wait": give the workers time to get there. Had one not, its pop
+    // would find the item at once, and the test could only pass wrongly, never fail wrongly.
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  void join() {
+    for (auto& t : threads) t.join();
+  }
+};
 
 TEST(FleetReadyQueue, APushWakesAWaitingWorker) {
   ReadyQueue q(2);
-  std::optional<int> got;
-  std::thread t([&] { got = q.pop(std::chrono::seconds(10)); });
-  std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  q.push(1, 5);
-  t.join();
-  EXPECT_EQ(got, 1);
+  Workers w(q, 1);
+  const auto pushed = Clock::now();
+  ASSERT_TRUE(q.push(1, 5));
+  w.join();
+  EXPECT_EQ(w.got[0], 1);
+  EXPECT_LT(ms_between(pushed, w.returned[0]), kWakeBound_ms) << "the pop returned on its own timeout, not on the push";
+}
+
+TEST(FleetReadyQueue, EachPushWakesOneOfTheWaitingWorkers) {
+  ReadyQueue q(2);
+  Workers w(q, 2);
+  const auto pushed = Clock::now();
+  ASSERT_TRUE(q.push(7, 5));
+  ASSERT_TRUE(q.push(8, 6));
+  w.join();
+  EXPECT_TRUE((w.got[0] == 7 && w.got[1] == 8) || (w.got[0] == 8 && w.got[1] == 7));
+  for (int i = 0; i < 2; ++i) EXPECT_LT(ms_between(pushed, w.returned[i]), kWakeBound_ms) << "worker " << i;
+}
+
+TEST(FleetReadyQueue, CloseWakesEveryBlockedWorker) {
+  ReadyQueue q(1);
+  Workers w(q, 3);
+  const auto closed = Clock::now();
+  q.close();
+  w.join();
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_FALSE(w.got[i].has_value()) << "worker " << i;
+    EXPECT_LT(ms_between(closed, w.returned[i]), kWakeBound_ms) << "worker " << i << " returned on its own timeout, not on close";
+  }
+  EXPECT_FALSE(q.push(0, 1));
+  EXPECT_FALSE(q.pop(std::chrono::milliseconds(1)).has_value());
 }
 
 TEST(FleetSched, ParsesCpuLists) {
