@@ -268,12 +268,61 @@ simulation:
   tolerations: []
 
 tests:
-  # -- Create the `helm test` Pods (one per vehicle): record the topics and require commands to arrive.
+  # -- Create the `helm test` Pods (one per vehicle): record the vehicle's topics and judge the
+  # last tests.window.seconds of the recording, plus the MPC's /healthz and /metrics (below).
   enabled: true
-  # -- Seconds the recorder listens.
-  durationSeconds: 10
-  # -- Relay state the recorder must see last (NOMINAL = the MPC's commands are being flown).
+  # -- Seconds the recorder listens; the window is its last part, after the reference's ramp-in.
+  durationSeconds: 15
+  # -- Relay state required throughout the window (NOMINAL = the MPC's commands are being flown).
   expectFinalState: NOMINAL
+  window:
+    # -- Length of the judged window: the last this many seconds of the recording (< durationSeconds).
+    seconds: 5
+    # -- RMS of the tracking error |p - p_ref| over the window (m). Measured helix: 0.011 m (docs/results.md).
+    maxRmsErrorM: 0.1
+    # -- Largest gap between two MPC commands arriving at the relay, within the window (ms). The
+    # relay coasts after 50 ms without a fresh command (command relay fresh_timeout_s).
+    maxCommandGapMs: 100
+    # -- Fewest relay status samples per second in the window (the relay publishes 20 Hz). Fewer: the
+    # window fails on its sample count before any bound is judged.
+    minStatusHz: 10
+    # -- Fewest commands per second arriving at the relay (loop timing samples) and accepted by it
+    # (the MPC runs at 100 Hz).
+    minCommandHz: 50
+    # -- Fewest tracking samples per second (odometry at 100 Hz with a reference point within 20 ms).
+    minTrackingHz: 50
+    # -- Fewest MPC solves per second between two scrapes of each replica's /metrics (at the window's
+    # start and after the recording); its /healthz must answer 200 "solving" at both.
+    minSolveHz: 50
+
+# Prometheus and Grafana (docs/grafana.md). Every component serves /metrics on its metrics port;
+# the chart always renders a headless Service per MPC replica and per simulation pod naming those
+# ports (label edgefly.io/metrics: "true"), which the helm test and the ServiceMonitor use.
+serviceMonitor:
+  # -- Create a prometheus-operator ServiceMonitor over the metrics Services (needs the
+  # monitoring.coreos.com/v1 CRDs in the cluster).
+  enabled: false
+  # -- Scrape interval.
+  interval: 10s
+  # -- Scrape timeout (at most the interval).
+  scrapeTimeout: 5s
+  # -- Extra labels on the ServiceMonitor, e.g. what your Prometheus's serviceMonitorSelector
+  # matches (kube-prometheus-stack: release: <its release name>).
+  labels: {}
+
+grafana:
+  dashboard:
+    # -- Ship the edgefly dashboard (the chart's dashboards/edgefly.json) as a ConfigMap that
+    # Grafana's dashboard sidecar loads.
+    enabled: false
+    # -- Label the sidecar selects dashboards by (kube-prometheus-stack's default: grafana_dashboard).
+    label: grafana_dashboard
+    # -- Value of that label.
+    labelValue: "1"
+    # -- Namespace of the ConfigMap (empty = the release's; a sidecar may watch only its own).
+    namespace: ""
+    # -- Annotations of the ConfigMap, e.g. grafana_folder: edgefly (the sidecar's folderAnnotation).
+    annotations: {}
 
 # -- Pod-level security context of every pod (non-root, uid 10001 as in containers/Dockerfile).
 podSecurityContext:

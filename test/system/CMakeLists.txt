@@ -7,6 +7,12 @@ add_test(NAME system.helm.lint   COMMAND bash ${PROJECT_SOURCE_DIR}/test/system/
 add_test(NAME system.helm.schema COMMAND bash ${PROJECT_SOURCE_DIR}/test/system/helm/schema.sh)
 add_test(NAME system.helm.render COMMAND bash ${PROJECT_SOURCE_DIR}/test/system/helm/render.sh)
 set_tests_properties(system.helm.lint system.helm.schema system.helm.render PROPERTIES LABELS system TIMEOUT 300)
+# The chart against the Kubernetes API's own schemas, the validator's unit checks, the Grafana
+# dashboard against the metrics in the C++ sources, the helm test's judge (no cluster, no DDS).
+foreach(t IN ITEMS api_schemas k8s_validator dashboard test_loop)
+  add_test(NAME system.helm.${t} COMMAND bash ${PROJECT_SOURCE_DIR}/test/system/helm/${t}.sh)
+  set_tests_properties(system.helm.${t} PROPERTIES LABELS system TIMEOUT 600 SKIP_RETURN_CODE 77)
+endforeach()
 add_subdirectory(security)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fleet/CMakeLists.txt)
   add_subdirectory(fleet)

@@ -211,3 +211,16 @@ commandRelay: {{ default $sim.commandRelay.metricsPort $own.commandRelay }}
 {{- define "edgefly.mpcPort" -}}
 {{- add (int .vehicle.metricsPort) (mul (int .idx) (int .root.Values.mpc.standbyMetricsPortOffset)) }}
 {{- end }}
+
+{{/* In-cluster DNS name of a Service of this release: <name>.<namespace>.svc.<clusterDomain>. */}}
+{{- define "edgefly.serviceHost" -}}
+{{- printf "%s.%s.svc.%s" .name .root.Release.Namespace .root.Values.clusterDomain }}
+{{- end }}
+
+{{/* Names of the simulation pod's metrics ports (simulation.yaml), by component: the metrics
+Service and the ServiceMonitor refer to the ports by these names. */}}
+{{- define "edgefly.simPortNames" -}}
+statePublisher: sp-metrics
+referenceGenerator: rg-metrics
+commandRelay: relay-metrics
+{{- end }}

@@ -41,6 +41,10 @@ and the fix. Included once, from configmap.yaml (always rendered).
 {{- end }}
 {{- end }}
 
+{{- if and $v.tests.enabled (ge (int $v.tests.window.seconds) (int $v.tests.durationSeconds)) }}
+{{- fail (printf "tests.window.seconds=%d must be less than tests.durationSeconds=%d: the judged window is the end of the recording, after the reference's ramp-in (e.g. durationSeconds 15, window.seconds 5)" (int $v.tests.window.seconds) (int $v.tests.durationSeconds)) }}
+{{- end }}
+
 {{- /* Under hostNetwork every port is a port on the node: two users of one port cannot share a node. */}}
 {{- if $v.hostNetwork }}
 {{- $seen := dict }}

@@ -9,10 +9,11 @@ is the local computer running Gazebo; here it lets the chart be tried without ha
 {{- $sim := .Values.simulation }}
 {{- range $vehicle, $veh := .Values.vehicles }}
 {{- $ports := include "edgefly.simPorts" (dict "root" $root "vehicle" $veh) | fromYaml }}
+{{- $portNames := include "edgefly.simPortNames" . | fromYaml }}
 {{- $components := list
-      (dict "name" "state-publisher" "portName" "sp-metrics" "exe" "edgefly-state-publisher" "file" "state_publisher.yaml" "port" (int $ports.statePublisher) "set" $sim.statePublisher.set)
-      (dict "name" "reference-generator" "portName" "rg-metrics" "exe" "edgefly-reference-generator" "file" "reference_generator.yaml" "port" (int $ports.referenceGenerator) "set" $sim.referenceGenerator.set)
-      (dict "name" "command-relay" "portName" "relay-metrics" "exe" "edgefly-command-relay" "file" "command_relay.yaml" "port" (int $ports.commandRelay) "set" $sim.commandRelay.set) }}
+      (dict "name" "state-publisher" "portName" $portNames.statePublisher "exe" "edgefly-state-publisher" "file" "state_publisher.yaml" "port" (int $ports.statePublisher) "set" $sim.statePublisher.set)
+      (dict "name" "reference-generator" "portName" $portNames.referenceGenerator "exe" "edgefly-reference-generator" "file" "reference_generator.yaml" "port" (int $ports.referenceGenerator) "set" $sim.referenceGenerator.set)
+      (dict "name" "command-relay" "portName" $portNames.commandRelay "exe" "edgefly-command-relay" "file" "command_relay.yaml" "port" (int $ports.commandRelay) "set" $sim.commandRelay.set) }}
 ---
 apiVersion: apps/v1
 kind: Deployment

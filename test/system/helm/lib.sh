@@ -24,3 +24,16 @@ find_python() {
   echo "$(basename "$0"): no python3 with PyYAML (apt-get install python3-yaml)" >&2
   exit 1
 }
+
+# The npm packages of test/ecosystem (kubernetes-models and the rest), installed by
+# `scripts/setup --helm` (npm ci). Missing: the test cannot run its case (ctest skip code 77).
+need_ecosystem() {
+  need node
+  local dir="$REPO_ROOT/test/ecosystem/node_modules"
+  for p in kubernetes-models @kubernetes-models/prometheus-operator; do
+    [ -f "$dir/$p/package.json" ] || {
+      echo "$(basename "$0"): SKIP npm package $p missing under test/ecosystem (install with scripts/setup --helm, or: cd test/ecosystem && npm ci)"
+      exit 77
+    }
+  done
+}

@@ -7,7 +7,7 @@ need helm
 fails=0
 check() { if "$@"; then :; else echo "FAIL: $*"; fails=$((fails + 1)); fi; }
 
-scenarios=(default no-hostnetwork multi-vehicle hot-standby security-off simulation discovery-server)
+scenarios=(default no-hostnetwork multi-vehicle hot-standby security-off simulation discovery-server observability)
 for s in "${scenarios[@]}"; do
   [ -f "$CHART/ci/$s-values.yaml" ] || { echo "FAIL: missing scenario ci/$s-values.yaml"; fails=$((fails + 1)); }
 done

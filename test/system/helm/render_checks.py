@@ -3,8 +3,12 @@
 placement, probes, QoS, discovery addresses, one MPC per vehicle, hot standby, security, labels,
 checksum annotations, and the discovery mode: with security on and security.discovery=simple (the
 default) no discovery server and simple discovery in every participant; with server, or with
-security off, the discovery servers. Every security-on scenario is rendered both ways. Prints every
-check; exits 1 if any failed. Needs helm and PyYAML."""
+security off, the discovery servers. Every security-on scenario is rendered both ways. Also the
+metrics Services (each selects exactly its component's pod and names real container ports), the
+optional ServiceMonitor and Grafana dashboard ConfigMap, and the helm test Pod (its script is
+files/test-loop.sh, its bounds come from tests.*, its scrape targets are the metrics Services).
+Prints every check; exits 1 if any failed. Needs helm and PyYAML."""
+import json
 import os
 import shutil
 import subprocess
@@ -52,10 +56,11 @@ def discovery_mode(v):
 
 
 def simple_discovery_arg(c):
-    """Whether a container is started with `--set dds.discovery=simple` (the test pod: in its script)."""
-    cmd = c.get("command", [])
+    """Whether a container is started with `--set dds.discovery=simple` (command or args; an
+    `sh -c` script: in its text)."""
+    cmd = c.get("command", []) + c.get("args", [])
     if cmd[:2] == ["sh", "-c"]:
-        return "--set dds.discovery=simple" in cmd[-1]
+        return "--set dds.discovery=simple" in cmd[2]
     return any(a == "--set" and b == "dds.discovery=simple" for a, b in zip(cmd, cmd[1:]))
 
 
@@ -334,12 +339,136 @@ def check_scenario(name, files):
     check(len(tests) == (len(vehicles) if v["tests"]["enabled"] else 0) and
           all(t["metadata"]["annotations"].get("helm.sh/hook") == "test" for t in tests),
           "%s: one helm test hook Pod per vehicle" % name)
-    for t in tests:
-        script = t["spec"]["containers"][0]["command"][-1]
-        check("edgefly-recorder" in script and "final_state" in script and "accepted" in script,
-              "%s %s: records and checks final_state/accepted" % (name, t["metadata"]["name"]))
+    check_test_pods(name, v, objs, tests)
+    check_metrics(name, v, objs)
     if not host_net:
         check(all(o["spec"]["type"] == v["discovery"]["service"]["type"] for o in svcs), "%s: Service type as set" % name)
+
+
+def selects(selector, labels):
+    return bool(selector) and all(labels.get(k) == x for k, x in selector.items())
+
+
+def fqdn(svc):
+    return "%s.%s.svc.cluster.local" % (svc, NAMESPACE)
+
+
+def check_metrics(name, v, objs):
+    """Metrics Services: one per MPC replica and per simulation pod, headless, each selecting
+    exactly its pod template, with ports that are that pod's named container ports; the optional
+    ServiceMonitor over all of them; the optional Grafana dashboard ConfigMap."""
+    msvcs = [o for o in kind(objs, "Service") if o["metadata"]["labels"].get("edgefly.io/metrics") == "true"]
+    deps = kind(objs, "Deployment", "mpc") + kind(objs, "Deployment", "simulation")
+    check(len(msvcs) == len(deps), "%s: one metrics Service per MPC replica and simulation pod (%d Services, %d Deployments)" % (
+        name, len(msvcs), len(deps)))
+    for svc in msvcs:
+        n = svc["metadata"]["name"]
+        sel = svc["spec"]["selector"]
+        hit = [d for d in deps if selects(sel, d["spec"]["template"]["metadata"]["labels"])]
+        others = [o for o in kind(objs, "Deployment") + kind(objs, "Pod")
+                  if o not in hit and selects(sel, (o["spec"]["template"]["metadata"] if o["kind"] == "Deployment" else o["metadata"])["labels"])]
+        check(len(hit) == 1 and not others and hit[0]["metadata"]["name"] == n,
+              "%s Service %s: selects exactly the pods of Deployment %s (got %s, also %s)" % (
+                  name, n, n, [d["metadata"]["name"] for d in hit], [o["metadata"]["name"] for o in others]))
+        check(svc["spec"].get("clusterIP") == "None", "%s Service %s: headless" % (name, n))
+        if len(hit) != 1:
+            continue
+        ports = {p["name"]: p["containerPort"] for c in pod_spec(hit[0])["containers"] for p in c.get("ports", [])}
+        for sp in svc["spec"]["ports"]:
+            check(sp["targetPort"] in ports and sp["port"] == ports[sp["targetPort"]] and sp["name"] == sp["targetPort"],
+                  "%s Service %s: port %s %s is the pod's container port %s" % (name, n, sp["name"], sp["port"], ports.get(sp["targetPort"])))
+        check(set(p["targetPort"] for p in svc["spec"]["ports"]) == set(k for k in ports if k.endswith("metrics")),
+              "%s Service %s: names every metrics port of its pod (%s)" % (name, n, sorted(ports)))
+    sms = kind(objs, "ServiceMonitor")
+    if v["serviceMonitor"]["enabled"]:
+        check(len(sms) == 1, "%s: one ServiceMonitor" % name)
+        for sm in sms:
+            sel = sm["spec"]["selector"]["matchLabels"]
+            picked = [o["metadata"]["name"] for o in kind(objs, "Service") if selects(sel, o["metadata"]["labels"])]
+            check(sorted(picked) == sorted(o["metadata"]["name"] for o in msvcs),
+                  "%s ServiceMonitor: selects exactly the metrics Services (got %s)" % (name, picked))
+            want = set(p["name"] for o in msvcs for p in o["spec"]["ports"])
+            got = set(e["port"] for e in sm["spec"]["endpoints"])
+            check(got == want and all(e.get("path") == "/metrics" for e in sm["spec"]["endpoints"]),
+                  "%s ServiceMonitor: scrapes /metrics on every metrics port %s (got %s)" % (name, sorted(want), sorted(got)))
+            check(sm["spec"]["namespaceSelector"] == {"matchNames": [NAMESPACE]}, "%s ServiceMonitor: the release's namespace" % name)
+            check(all(sm["metadata"]["labels"].get(k) == x for k, x in v["serviceMonitor"].get("labels", {}).items()),
+                  "%s ServiceMonitor: carries serviceMonitor.labels" % name)
+            check(all(e["interval"] == v["serviceMonitor"]["interval"] and e["scrapeTimeout"] == v["serviceMonitor"]["scrapeTimeout"]
+                      for e in sm["spec"]["endpoints"]), "%s ServiceMonitor: interval and timeout as set" % name)
+    else:
+        check(not sms, "%s: no ServiceMonitor unless enabled" % name)
+    g = v["grafana"]["dashboard"]
+    dash = [o for o in kind(objs, "ConfigMap") if o["metadata"]["name"] == RELEASE + "-grafana-dashboard"]
+    if g["enabled"]:
+        check(len(dash) == 1 and dash[0]["metadata"]["labels"].get(g["label"]) == g["labelValue"],
+              "%s: Grafana dashboard ConfigMap with label %s=%s" % (name, g["label"], g["labelValue"]))
+        with open(os.path.join(CHART, "dashboards", "edgefly.json")) as fh:
+            want = json.load(fh)
+        for d in dash:
+            got = json.loads(d["data"].get("edgefly.json", "null"))
+            check(got == want, "%s: the ConfigMap holds dashboards/edgefly.json unchanged" % name)
+            check(d["metadata"].get("annotations", {}) == (g.get("annotations") or {}), "%s: dashboard annotations as set" % name)
+            check(d["metadata"].get("namespace") == (g.get("namespace") or None), "%s: dashboard namespace as set" % name)
+    else:
+        check(not dash, "%s: no Grafana dashboard unless enabled" % name)
+
+
+def check_test_pods(name, v, objs, tests):
+    """The helm test Pods run files/test-loop.sh with the recorder's command line as args, the
+    bounds from tests.*, and scrape targets that are the vehicle's metrics Services."""
+    t = v["tests"]
+    script = [o for o in kind(objs, "ConfigMap") if o["metadata"]["name"] == RELEASE + "-test-loop"]
+    if not t["enabled"]:
+        check(not script, "%s: no test script ConfigMap when tests are off" % name)
+        return
+    with open(os.path.join(CHART, "files", "test-loop.sh")) as fh:
+        want_script = fh.read()
+    check(len(script) == 1 and script[0]["data"].get("test-loop.sh", "").strip() == want_script.strip()
+          and script[0]["metadata"]["annotations"].get("helm.sh/hook") == "test",
+          "%s: test script ConfigMap (a test hook) holds files/test-loop.sh" % name)
+    svcs = {o["metadata"]["name"]: o for o in kind(objs, "Service")}
+    deps = {o["metadata"]["name"]: o for o in kind(objs, "Deployment")}
+    for pod in tests:
+        n = pod["metadata"]["name"]
+        veh = pod["metadata"]["labels"]["edgefly.io/vehicle"]
+        c = pod["spec"]["containers"][0]
+        args = c.get("args", [])
+        check(c["command"] == ["bash", "/etc/edgefly/test/test-loop.sh"], "%s %s: runs files/test-loop.sh" % (name, n))
+        check(args[:7] == ["edgefly-recorder", "--namespace", veh, "--duration", str(t["durationSeconds"]), "--metrics-port", "0"],
+              "%s %s: args are the recorder's command line for %s, %d s" % (name, n, veh, t["durationSeconds"]))
+        mounts = {m["mountPath"]: m["name"] for m in c["volumeMounts"]}
+        vol = {x["name"]: x for x in pod["spec"]["volumes"]}.get(mounts.get("/etc/edgefly/test"), {})
+        check(vol.get("configMap", {}).get("name") == RELEASE + "-test-loop", "%s %s: mounts the script ConfigMap" % (name, n))
+        env = env_of(c)
+        w = t["window"]
+        want_env = {"EDGEFLY_TEST_VEHICLE": veh, "EDGEFLY_TEST_DURATION_S": str(t["durationSeconds"]),
+                    "EDGEFLY_TEST_WINDOW_S": str(w["seconds"]), "EDGEFLY_TEST_STATE": t["expectFinalState"],
+                    "EDGEFLY_TEST_MAX_RMS_M": str(w["maxRmsErrorM"]), "EDGEFLY_TEST_MAX_GAP_MS": str(w["maxCommandGapMs"]),
+                    "EDGEFLY_TEST_MIN_STATUS_HZ": str(w["minStatusHz"]), "EDGEFLY_TEST_MIN_COMMAND_HZ": str(w["minCommandHz"]),
+                    "EDGEFLY_TEST_MIN_TRACKING_HZ": str(w["minTrackingHz"]), "EDGEFLY_TEST_MIN_SOLVE_HZ": str(w["minSolveHz"]),
+                    "EDGEFLY_TEST_OUT": "/work/run"}
+        wrong = {k: (env.get(k), x) for k, x in want_env.items() if env.get(k) != x}
+        check(not wrong, "%s %s: bounds and window from tests.* (wrong: %s)" % (name, n, wrong))
+        # Scrape targets: one per MPC replica, each the FQDN of that replica's metrics Service and its port.
+        targets = [e.split("=", 1) for e in env.get("EDGEFLY_TEST_MPC", "").split()]
+        ids = ["mpc-a", "mpc-b"][:v["mpc"]["replicas"]]
+        check([x[0] for x in targets] == ids, "%s %s: scrapes MPC replicas %s (got %s)" % (name, n, ids, [x[0] for x in targets]))
+        for rid, hp in targets:
+            sname = "%s-%s-%s" % (RELEASE, veh, rid)
+            svc, dep = svcs.get(sname), deps.get(sname)
+            port = svc and svc["spec"]["ports"][0]["port"]
+            check(svc is not None and dep is not None and hp == "%s:%s" % (fqdn(sname), port)
+                  and selects(svc["spec"]["selector"], dep["spec"]["template"]["metadata"]["labels"]),
+                  "%s %s: %s scraped at its metrics Service %s (got %s)" % (name, n, rid, "%s:%s" % (fqdn(sname), port), hp))
+        relay = env.get("EDGEFLY_TEST_RELAY", "")
+        if v["simulation"]["enabled"]:
+            sname = "%s-%s-sim" % (RELEASE, veh)
+            ports = {p["name"]: p["port"] for p in svcs.get(sname, {"spec": {"ports": []}})["spec"]["ports"]}
+            check(relay == "%s:%s" % (fqdn(sname), ports.get("relay-metrics")),
+                  "%s %s: relay scraped at %s's relay-metrics port (got %s)" % (name, n, sname, relay))
+        else:
+            check(relay == "", "%s %s: no relay endpoint without the simulation (the robot is outside; got %s)" % (name, n, relay))
 
 
 def annotations(objs, component):

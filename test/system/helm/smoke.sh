@@ -3,8 +3,11 @@
 # ports) and starts exactly the rendered containers under Docker - discovery servers, MPC,
 # simulated robot - each with its pod spec's image, command, env, ConfigMap files and security
 # context, with `docker run --network host --ipc host`. Waits for their readiness probes, then runs
-# the chart's helm-test container (edgefly-recorder for N s, then its summary.json check:
-# relay.final_state NOMINAL and accepted > 0). Removes every container it made (trap), even on
+# the chart's helm-test container: helm/edgefly/files/test-loop.sh records tests.durationSeconds
+# and judges the last tests.window.seconds (relay NOMINAL throughout, commands accepted and
+# arriving without a gap over the bound, RMS tracking error, each with its sample count) and
+# scrapes the MPC's and the relay's /healthz and /metrics through their metrics Services' names
+# (mapped to 127.0.0.1 with --add-host). Removes every container it made (trap), even on
 # failure. Never creates Docker networks.
 #   --print   only render and print the docker commands (no Docker needed)
 # Env: EDGEFLY_SMOKE_PORT_BASE (default 21000: ports base+811/812 discovery, base+101..104 vehicle),

@@ -1,0 +1,4 @@
+# expect: at ./tests/window.: missing property .maxRmsErrorM.
+tests:
+  window:
+    maxRmsErrorM: null
