@@ -3,6 +3,7 @@
 // loop for what holds whatever the machine's load (never wakes early, deadlines a period apart
 // unless an overrun was counted, an overrun counted after a long stall). No speed is asserted.
 #include "edgefly/common/clock.hpp"
+#include "edgefly/common/types.hpp"
 
 #include <gtest/gtest.h>
 
@@ -157,5 +158,22 @@ TEST(CommonClock, SecondsAndNanosecondsConvert) {
   EXPECT_NEAR(static_cast<double>(s_to_ns(ns_to_s(stamp)) - stamp), 0.0, 1000.0);
 }
 
+// s_to_ns rounds to the nearest nanosecond (it truncated: 0.29 s became 289999999 ns), in both
+// signs, and ns_to_s(s_to_ns(x)) is x to within half a nanosecond over the values the loop uses.
+TEST(CommonTime, SecondsToNanosecondsRounds) {
+  EXPECT_EQ(s_to_ns(0.29), 290000000);
+  EXPECT_EQ(s_to_ns(-0.29), -290000000);
+  EXPECT_EQ(s_to_ns(0.0), 0);
+  EXPECT_EQ(s_to_ns(1.4e-9), 1);
+  EXPECT_EQ(s_to_ns(1.6e-9), 2);
+  EXPECT_EQ(s_to_ns(-1.6e-9), -2);
+  for (int k = 0; k <= 1000; ++k) {
+    const double t_s = k * 0.01;  // the MPC's horizon steps
+    EXPECT_EQ(s_to_ns(t_s), static_cast<TimeNs>(k) * 10000000) << "k = " << k;
+    EXPECT_NEAR(ns_to_s(s_to_ns(t_s)), t_s, 0.5e-9);
+  }
+}
+
 }  // namespace
 }  // namespace edgefly
+

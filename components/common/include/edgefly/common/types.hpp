@@ -18,7 +18,11 @@ constexpr double kGravity_mps2 = 9.80665;
 using TimeNs = std::int64_t;
 
 constexpr double ns_to_s(TimeNs t_ns) { return static_cast<double>(t_ns) * 1e-9; }
-constexpr TimeNs s_to_ns(double t_s) { return static_cast<TimeNs>(t_s * 1e9); }
+/// Rounds to the nearest nanosecond: truncation turned 0.29 s into 289999999 ns, so a step of a
+/// whole number of periods fell one nanosecond short of the period boundary it was computed for.
+constexpr TimeNs s_to_ns(double t_s) {
+  return static_cast<TimeNs>(t_s * 1e9 + (t_s < 0.0 ? -0.5 : 0.5));
+}
 
 /// MpcCommand.status: set by the MPC, read by the relay (a safe plan is not fresh) and the recorder.
 enum class CommandStatus : std::uint8_t {
