@@ -1,6 +1,7 @@
 // edgefly-link-emulator: forwards one vehicle's robot<->edge topics between two DDS domains through
-// an emulated WiFi link (delay distribution, jitter, loss, bursts, scheduled outages), and measures
-// its own added latency (how late each sample leaves compared with its scheduled delivery time).
+// an emulated WiFi link (delay distribution, jitter, heavy-tailed spikes, loss, bursts, scheduled and
+// random outages), and measures its own added latency (how late each sample leaves compared with its
+// scheduled delivery time).
 #include "edgefly/common/app.hpp"
 #include "edgefly/common/clock.hpp"
 #include "edgefly/link_emulator/link_model.hpp"
@@ -35,6 +36,7 @@ struct Config {
   std::string output_json;   // "" = none; else the realized delays per topic, written at the end
   DirectionParams uplink;    // robot -> edge (odometry, reference, loop timing)
   DirectionParams downlink;  // edge -> robot (MPC command, diagnostics)
+  OutageParams outages;      // random short outages of the whole link (both directions at once)
   Config() {
     // The paper's measured means over WiFi (Docker architecture): 14.2 ms up, 17.6 ms down.
     uplink.delay_ms = 14.2;
@@ -51,6 +53,7 @@ struct Config {
           "here at the end; empty = only the log");
     uplink.bind(t, "uplink");
     downlink.bind(t, "downlink");
+    outages.bind(t, "outages");
     t.rule([this]() -> std::optional<std::string> {
       if (robot_domain_id == edge_domain_id)
         return "edge_domain_id: equals robot_domain_id (" + std::to_string(robot_domain_id) +
@@ -130,9 +133,10 @@ class Scheduler {
 
 /// One direction of the link: its model, the scheduler that delivers its samples, its counters.
 struct Direction {
-  Direction(const char* dir_name, const DirectionParams& params, int seed, metrics::Registry& m)
+  Direction(const char* dir_name, const DirectionParams& params, int seed, const OutageParams& outages,
+            std::uint64_t outage_seed, metrics::Registry& m)
       : name(dir_name),
-        link(params, seed),
+        link(params, seed, outages, outage_seed),
         scheduler(m.histogram("edgefly_link_lateness_us", "delivery later than scheduled",
                               {10, 20, 50, 100, 200, 500, 1000, 2000, 5000}, label())),
         lost(m.counter("edgefly_link_lost_total", "samples dropped by the emulated link", label())),
@@ -204,7 +208,11 @@ void run(app::Context& ctx, const Config& config) {
   dds::Participant robot(robot_opts, "link_emulator_robot");
   dds::Participant edge(edge_opts, "link_emulator_edge");
   const TimeNs start = now_mono_ns();
-  Direction up("up", config.uplink, config.seed, ctx.metrics()), down("down", config.downlink, config.seed + 1, ctx.metrics());
+  // One outage timeline for both directions (an outage of a WiFi link cuts both ways); the per-sample
+  // draws of the two directions are independent.
+  const std::uint64_t outage_seed = static_cast<std::uint64_t>(config.seed) + 1'000'003u;
+  Direction up("up", config.uplink, config.seed, config.outages, outage_seed, ctx.metrics()),
+      down("down", config.downlink, config.seed + 1, config.outages, outage_seed, ctx.metrics());
 
   std::vector<std::unique_ptr<Forwarder>> fw;
   fw.push_back(std::make_unique<TypedForwarder<nav_msgs::msg::Odometry, nav_msgs::msg::OdometryPubSubType>>(
@@ -219,10 +227,16 @@ void run(app::Context& ctx, const Config& config) {
   fw.push_back(std::make_unique<TypedForwarder<edgefly::msg::MpcDiagnostics, edgefly::msg::MpcDiagnosticsPubSubType>>(
       ctx, edge, robot, "mpc/diagnostics", dds::Qos::stream(50), down, start));
   ctx.serve_http([] { return metrics::Health{}; });
-  ctx.log().info("link up: robot domain {} <-> edge domain {}; up {} ms ± {} ({}), loss {} %; down {} ms ± {} ({}), loss {} %",
-                 config.robot_domain_id, config.edge_domain_id, config.uplink.delay_ms, config.uplink.jitter_ms,
-                 config.uplink.distribution, config.uplink.loss_pct, config.downlink.delay_ms,
-                 config.downlink.jitter_ms, config.downlink.distribution, config.downlink.loss_pct);
+  const auto log_direction = [&](const char* dir, const DirectionParams& d) {
+    ctx.log().info("link {}: {} ms ± {} ({}), spikes {} % Pareto({} ms, {}) <= {} ms, loss {} %, bursts enter {} % "
+                   "exit {} %", dir, d.delay_ms, d.jitter_ms, d.distribution, d.tail_pct, d.tail_scale_ms, d.tail_shape,
+                   d.tail_max_ms, d.loss_pct, d.burst_enter_pct, d.burst_exit_pct);
+  };
+  log_direction("up", config.uplink);
+  log_direction("down", config.downlink);
+  ctx.log().info("link up: robot domain {} <-> edge domain {}; random outages {} per min, {}-{} s; seed {}",
+                 config.robot_domain_id, config.edge_domain_id, config.outages.per_min, config.outages.min_s,
+                 config.outages.max_s, config.seed);
   ctx.wait_for_shutdown();
   // The queued items write through the forwarders: stop delivering before those are destroyed.
   up.scheduler.stop();
@@ -235,6 +249,19 @@ void run(app::Context& ctx, const Config& config) {
   }
   nlohmann::json out = {{"uplink", {{"configured_delay_ms", config.uplink.delay_ms}}},
                         {"downlink", {{"configured_delay_ms", config.downlink.delay_ms}}}};
+  for (auto* d : {&up, &down}) {
+    std::lock_guard<std::mutex> lock(d->link_mutex);
+    auto& j = out[std::string(d->name) + "link"];
+    j["forwarded"] = d->link.passed();
+    j["lost"] = d->link.lost();
+    j["lost_in_burst"] = d->link.lost_in_burst();
+    j["lost_in_outage"] = d->link.lost_in_outage();
+    j["delay_spikes"] = d->link.spikes();
+  }
+  {
+    std::lock_guard<std::mutex> lock(up.link_mutex);  // the uplink's timeline: odometry asks it every 10 ms
+    out["random_outages"] = {{"per_min", config.outages.per_min}, {"started", up.link.outages_started()}};
+  }
   for (auto& f : fw) {
     const auto realized = recorder::summarize(f->realized_ms());
     out[std::string(f->dir.name) + "link"]["topics"][f->name] = to_json(realized);
