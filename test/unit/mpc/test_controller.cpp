@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <limits>
 
 namespace edgefly::mpc {
@@ -181,6 +182,37 @@ TEST(MpcController, DelayCompensationCanBeSwitchedOff) {
   EXPECT_EQ(r.delay_compensation_s, 0.0);
   EXPECT_EQ(r.plan_start_ns, 0);
   EXPECT_LT((c.problem().x0 - plant.x).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+// The "no compensation" ablation (docs/results.md): with plans already in flight and a measured
+// 55 ms delay, every step still solves from the measured state, and its plan starts at the
+// odometry stamp (the relay's on_arrival playback then plays step 0 when it arrives).
+TEST(MpcController, CompensationOffSolvesFromTheMeasuredStateWithPlansInFlight) {
+  for (const bool compensation : {false, true}) {
+    Params p;
+    p.delay_compensation = compensation;
+    Controller c(p);
+    Plant plant(p);
+    plant.x = test::hover_state({0, 0, 2});
+    const auto ref_fn = [](double t) { return test::setpoint({1.0 + 0.1 * t, -0.5, 2.5}); };
+    double max_shift = 0.0;
+    for (int k = 0; k < 20; ++k) {
+      const OdometrySample odom = plant.odometry();
+      const Result& r = c.step(odom, test::preview(ref_fn, odom.stamp_ns, p.dt_s, 2.0), odom.stamp_ns, 0.055);
+      ASSERT_NE(r.status, Status::kSafePlan);
+      if (!compensation) {
+        EXPECT_EQ(r.delay_compensation_s, 0.0) << k;
+        EXPECT_EQ(r.plan_start_ns, odom.stamp_ns) << k;
+        // Equal up to the quaternion round trip of the attitude (1e-12).
+        EXPECT_LT((c.problem().x0 - plant.x).cwiseAbs().maxCoeff(), 1e-12) << "step " << k << ": not the measured state";
+      }
+      max_shift = std::max(max_shift, (c.problem().x0 - plant.x).cwiseAbs().maxCoeff());
+      plant.apply(r.plan[0], p.dt_s);
+    }
+    // Positive control: with compensation the same loop solves from a predicted state.
+    if (compensation) EXPECT_GT(max_shift, 1e-3);
+    else EXPECT_LT(max_shift, 1e-12);
+  }
 }
 
 void expect_safe_hover(const Result& r, const Params& p) {

@@ -53,6 +53,7 @@ const char* to_string(RelayState s) {
 
 Relay::Relay(const Params& params, std::uint64_t own_host_id)
     : params_(checked(params)),
+      play_on_arrival_(params.playback == "on_arrival"),
       fresh_timeout_ns_(to_ns(params.failsafe.fresh_timeout_s)),
       coast_max_ns_(to_ns(params.failsafe.coast_max_s)),
       fallback_timeout_ns_(to_ns(params.failsafe.fallback_timeout_s)),
@@ -92,7 +93,8 @@ CommandResult Relay::on_command(const MpcCommand& cmd, TimeNs now_ns) {
   fresh_streak_ = (last_fresh_ns_ && now_ns - *last_fresh_ns_ <= fresh_timeout_ns_) ? fresh_streak_ + 1 : 1;
   last_fresh_ns_ = now_ns;
   has_plan_ = true;
-  plan_start_ns_ = cmd.plan_start_ns;
+  // timed: the plan's own timeline (steps that passed in transit are skipped); on_arrival: from now.
+  plan_start_ns_ = play_on_arrival_ ? now_ns : cmd.plan_start_ns;
   plan_dt_ns_ = to_ns(cmd.dt_s);
   plan_.assign(cmd.plan.begin(), cmd.plan.end());  // capacity reserved: no allocation
   if (cmd.controller_id != active_controller_) {

@@ -18,6 +18,10 @@ std::string num(double v) {
 
 void bind(params::Table& t, Params& p) {
   constexpr double kInf = params::Table::kInf;
+  t.add("playback", &p.playback,
+        "timed: play step k at plan_start + k dt (steps missed in transit are skipped); on_arrival: step 0 on "
+        "arrival (no compensation at all)",
+        {"timed", "on_arrival"});
   auto& v = p.validation;
   t.add("validation.max_age_s", &v.max_age_s, "[s] refuse commands whose odometry stamp is older (robot clock)", 1e-3, 10.0);
   t.add("validation.dt_min_s", &v.dt_min_s, "[s] smallest plan step spacing accepted", 1e-5, 1.0);
@@ -65,6 +69,8 @@ void bind(params::Table& t, Params& p) {
 
 std::vector<std::string> validate(const Params& p) {
   std::vector<std::string> e;
+  if (p.playback != "timed" && p.playback != "on_arrival")
+    e.push_back("playback=" + p.playback + ": must be timed or on_arrival");
   const std::vector<std::pair<const char*, double>> positive{
       {"validation.max_age_s", p.validation.max_age_s}, {"validation.dt_min_s", p.validation.dt_min_s},
       {"validation.dt_max_s", p.validation.dt_max_s}, {"failsafe.fresh_timeout_s", p.failsafe.fresh_timeout_s},

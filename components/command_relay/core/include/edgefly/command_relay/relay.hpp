@@ -1,5 +1,6 @@
 // The robot-side relay between the edge MPC and the vehicle: validates commands, plays the buffered
-// plan at the robot's current time (absorbing delay, jitter and short losses) and runs the failsafe
+// plan at the robot's current time (absorbing delay, jitter and short losses; or from its arrival,
+// Params::playback) and runs the failsafe
 //   WAIT -> NOMINAL -> COAST -> FALLBACK -> LAND -> DISARMED   (docs/relay.md).
 // Single-threaded: the node calls on_*() and tick() from one executor; nothing here blocks.
 #pragma once
@@ -74,6 +75,7 @@ class Relay {
   PlanStep playback(TimeNs now_ns) const;
 
   Params params_;
+  bool play_on_arrival_;  // Params::playback == "on_arrival"
   TimeNs fresh_timeout_ns_, coast_max_ns_, fallback_timeout_ns_, odom_max_age_ns_;
   CommandValidator validator_;
   LoopTimingEstimator timing_;
@@ -90,7 +92,7 @@ class Relay {
 
   // buffered plan (the newest fresh command's)
   bool has_plan_ = false;
-  TimeNs plan_start_ns_ = 0, plan_dt_ns_ = 1;
+  TimeNs plan_start_ns_ = 0, plan_dt_ns_ = 1;  // robot time of step 0 as played (arrival with on_arrival)
   std::vector<PlanStep> plan_;
   std::string active_controller_;
   std::optional<TimeNs> last_fresh_ns_;

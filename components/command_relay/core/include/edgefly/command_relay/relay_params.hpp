@@ -12,6 +12,11 @@ class Table;
 namespace edgefly::relay {
 
 struct Params {
+  // How a plan is played. timed: step k over [plan_start + k dt, ...) on the robot clock, so a plan
+  // that arrives RTT after its start begins at step RTT/dt (the steps it missed are skipped: an
+  // open-loop delay compensation of its own). on_arrival: step 0 when the plan arrives, step k k dt
+  // later (nothing compensated; with the MPC's delay.compensation off, the "no compensation" ablation).
+  std::string playback = "timed";
   struct Validation {
     double max_age_s = 0.2;            // refuse commands whose odometry is older (paper's mean RTT: 48 ms)
     double dt_min_s = 0.001;           // plan step spacing accepted
