@@ -38,6 +38,9 @@ void RecorderConfig::bind(params::Table& t) {
   t.add("exclusive_ownership", &exclusive_ownership,
         "read mpc/command with EXCLUSIVE ownership, as the relay does under hot standby (then command.csv holds the "
         "played replica's commands; a SHARED reader matches no EXCLUSIVE writer)");
+  t.add("odometry_topic", &odometry_topic,
+        "the odometry odometry.csv holds and the tracking error is scored on: odometry (what the controllers see), "
+        "or ground_truth/odometry (the simulator's exact state, published beside a noisy estimate)");
 }
 
 namespace {
@@ -161,7 +164,7 @@ struct RecorderNode::Impl {
     auto& p = ctx.participant();
     const auto stream = dds::Qos::stream(50);
     odom_reader = std::make_unique<decltype(odom_reader)::element_type>(
-        p, ctx.topic("odometry"), dds::Qos::state(), [this](const nav_msgs::msg::Odometry& m, const dds::SampleMeta&) {
+        p, ctx.topic(config.odometry_topic), dds::Qos::state(), [this](const nav_msgs::msg::Odometry& m, const dds::SampleMeta&) {
           OdometrySample s;
           if (!convert::from_msg(m, s)) return;
           const Eigen::Vector3d rpy = euler_zyx_rad(s.q_W_B);
@@ -329,7 +332,8 @@ struct RecorderNode::Impl {
     const Stats &es = tr.error_m, &ess = tr.error_after_settle_m;
     j["tracking"] = {{"samples", es.count}, {"rms_error_m", es.rms}, {"max_error_m", es.max},
                      {"samples_after_ramp", ess.count}, {"rms_error_after_ramp_m", ess.rms},
-                     {"max_error_after_ramp_m", ess.max}, {"settle_s", config.settle_s}};
+                     {"max_error_after_ramp_m", ess.max}, {"settle_s", config.settle_s},
+                     {"odometry_topic", config.odometry_topic}};
     const GapStats gap = max_gap(timing_arrivals);
     const ChainStats chain = chain_fraction(commands_seen, timed_commands);
     j["timing"] = {{"rtt_ms", stats_json(summarize(rtt))}, {"t_ttre_ms", stats_json(summarize(ttre))},
@@ -388,18 +392,18 @@ RecorderNode::~RecorderNode() {
 void RecorderNode::run() {
   auto& ctx = impl_->ctx;
   ctx.serve_http([] { return metrics::Health{}; });
-  ctx.log().info("recording {} into {} (waiting for {} ...)", ctx.ns(), impl_->dir.string(), ctx.topic("odometry"));
+  ctx.log().info("recording {} into {} (waiting for {} ...)", ctx.ns(), impl_->dir.string(), ctx.topic(impl_->config.odometry_topic));
   const auto period = std::chrono::duration_cast<std::chrono::nanoseconds>(
       std::chrono::duration<double>(impl_->config.progress_period_s > 0 ? impl_->config.progress_period_s : 1.0));
   bool warned = false;
   while (!ctx.sleep_or_shutdown(period)) {
     if (impl_->odom_count.load() == 0 && ctx.elapsed_s() > impl_->config.wait_for_data_s) {
-      throw std::runtime_error("no odometry on " + ctx.topic("odometry") + " within " +
+      throw std::runtime_error("no odometry on " + ctx.topic(impl_->config.odometry_topic) + " within " +
                                std::to_string(impl_->config.wait_for_data_s) +
                                " s (is the state publisher running, same domain id and discovery?)");
     }
     if (impl_->odom_count.load() == 0 && !warned && ctx.elapsed_s() > 5.0) {
-      ctx.log().info("waiting for {} ...", ctx.topic("odometry"));
+      ctx.log().info("waiting for {} ...", ctx.topic(impl_->config.odometry_topic));
       warned = true;
     }
     if (impl_->config.progress_period_s > 0) impl_->progress();

@@ -1,6 +1,7 @@
 // edgefly-state-publisher: the simulated vehicle. Runs the URDF-described multirotor in real time
 // (paced on the monotonic clock), takes mav_msgs/RollPitchYawrateThrust into its onboard attitude
-// controller, and publishes nav_msgs/Odometry stamped with the robot clock.
+// controller, and publishes nav_msgs/Odometry stamped with the robot clock (with the configured
+// estimate noise; optionally the exact state beside it, for scoring only).
 #include "edgefly/common/app.hpp"
 #include "edgefly/common/clock.hpp"
 #include "edgefly/common/convert.hpp"
@@ -9,6 +10,7 @@
 #include <mav_msgs/msg/RollPitchYawrateThrustPubSubTypes.h>
 #include <nav_msgs/msg/OdometryPubSubTypes.h>
 
+#include <memory>
 #include <mutex>
 
 namespace edgefly::vehicle {
@@ -19,6 +21,7 @@ struct Config {
   double odometry_rate_hz = 100.0;
   double max_catch_up_s = 1.0;
   std::string frame_id = "world";
+  std::string ground_truth_topic;  // "" = none; else the exact state is published here too
   UrdfOptions urdf_options;
   SimParams sim;
   void bind(params::Table& t) {
@@ -29,6 +32,9 @@ struct Config {
           "up to this much: the vehicle keeps flying when its host stalls, as a real one does (0: no catch-up, a stall freezes the vehicle)",
           0.0, 10.0);
     t.add("frame_id", &frame_id, "odometry header.frame_id");
+    t.add("ground_truth_topic", &ground_truth_topic,
+          "also publish the exact state (no sim.noise) on this topic, e.g. ground_truth/odometry, for scoring (the "
+          "recorder's odometry_topic); no controller reads it. Empty = not published");
     vehicle::bind(t, urdf_options);
     vehicle::bind(t, sim);
     t.rule([this]() -> std::optional<std::string> {
@@ -64,6 +70,10 @@ void run(app::Context& ctx, const Config& config) {
   auto& p = ctx.participant();
   dds::Writer<nav_msgs::msg::Odometry, nav_msgs::msg::OdometryPubSubType> odom_writer(p, ctx.topic("odometry"),
                                                                                        dds::Qos::state());
+  std::unique_ptr<dds::Writer<nav_msgs::msg::Odometry, nav_msgs::msg::OdometryPubSubType>> truth_writer;
+  if (!config.ground_truth_topic.empty())
+    truth_writer = std::make_unique<dds::Writer<nav_msgs::msg::Odometry, nav_msgs::msg::OdometryPubSubType>>(
+        p, ctx.topic(config.ground_truth_topic), dds::Qos::state());
   dds::Reader<mav_msgs::msg::RollPitchYawrateThrust, mav_msgs::msg::RollPitchYawrateThrustPubSubType> cmd_reader(
       p, ctx.topic("command/roll_pitch_yawrate_thrust"), dds::Qos::state(),
       [&](const mav_msgs::msg::RollPitchYawrateThrust& msg, const dds::SampleMeta&) {
@@ -105,7 +115,7 @@ void run(app::Context& ctx, const Config& config) {
       lost_s += ns_to_s(now - simulated_to - max_lag_ns);
       simulated_to = now - max_lag_ns;
     }
-    OdometrySample s;
+    OdometrySample s, truth;
     {
       std::lock_guard<std::mutex> lock(mutex);
       for (int steps = 0; steps == 0 || simulated_to + dt_ns <= now; ++steps) {
@@ -114,6 +124,7 @@ void run(app::Context& ctx, const Config& config) {
         if (steps > 0) m_catch_up.inc();
       }
       s = vehicle.odometry(now_wall_ns());
+      truth = vehicle.true_odometry(s.stamp_ns);
       m_z.set(s.p_W.z());
       if (!got_command && last_cmd_mono != 0) {
         got_command = true;
@@ -122,6 +133,10 @@ void run(app::Context& ctx, const Config& config) {
     }
     convert::to_msg(s, config.frame_id, child, msg);
     odom_writer.write(msg);
+    if (truth_writer) {
+      convert::to_msg(truth, config.frame_id, child, msg);
+      truth_writer->write(msg);
+    }
     m_overruns.set(static_cast<double>(loop.overruns()));
     m_lost_s.set(lost_s);
   }

@@ -202,6 +202,28 @@ TEST(Vehicle, OdometryNoiseIsSeededWithTheConfiguredStd) {
   EXPECT_EQ(c.odometry(0).q_W_B.coeffs(), c.state().q_W_B.coeffs());
 }
 
+// The ground truth published beside a noisy estimate (state_publisher ground_truth_topic) is the
+// state itself, and asking for it draws nothing: the noisy stream is the same with or without it.
+TEST(Vehicle, TrueOdometryIsTheStateAndLeavesTheNoiseStreamAlone) {
+  SimParams sim = hovering_at(5.0);
+  sim.noise.position_std_m = 0.02;
+  sim.noise.velocity_std_mps = 0.05;
+  sim.noise.attitude_std_rad = 0.01;
+  Vehicle a(firefly(), sim), b(firefly(), sim);
+  std::size_t noisy = 0;
+  for (int k = 0; k < 1000; ++k) {
+    const OdometrySample truth = a.true_odometry(k);
+    EXPECT_EQ(truth.stamp_ns, k);
+    EXPECT_EQ(truth.p_W, a.state().p_W);
+    EXPECT_EQ(truth.v_W, a.state().v_W);
+    EXPECT_EQ(truth.q_W_B.coeffs(), a.state().q_W_B.coeffs());
+    const OdometrySample oa = a.odometry(k), ob = b.odometry(k);
+    ASSERT_EQ(oa.p_W, ob.p_W) << "sample " << k << ": the truth consumed noise draws";
+    noisy += oa.p_W != truth.p_W;  // positive control: the estimate is noisy
+  }
+  EXPECT_EQ(noisy, 1000u);
+}
+
 TEST(Vehicle, WindGustsAreSeededAndHaveTheConfiguredStd) {
   WindParams w;
   w.mean_W = {2.0, 0.0, 0.0};

@@ -103,13 +103,18 @@ void Vehicle::advance(double dt_s) {
   }
 }
 
-OdometrySample Vehicle::odometry(TimeNs stamp_ns) {
+OdometrySample Vehicle::true_odometry(TimeNs stamp_ns) const {
   OdometrySample o;
   o.stamp_ns = stamp_ns;
   o.p_W = state_.p_W;
   o.v_W = state_.v_W;
   o.q_W_B = state_.q_W_B;
   o.w_B = state_.w_B;
+  return o;
+}
+
+OdometrySample Vehicle::odometry(TimeNs stamp_ns) {
+  OdometrySample o = true_odometry(stamp_ns);
   const OdometryNoiseParams& n = sim_.noise;
   const auto noise3 = [&](double std) {
     return Eigen::Vector3d(std * normal_(noise_rng_), std * normal_(noise_rng_), std * normal_(noise_rng_));

@@ -65,6 +65,8 @@ class Vehicle {
 
   /// The current state as odometry, noise applied, stamped `stamp_ns`.
   OdometrySample odometry(TimeNs stamp_ns);
+  /// The current state exactly (no noise, no draw from the noise generator), stamped `stamp_ns`.
+  OdometrySample true_odometry(TimeNs stamp_ns) const;
 
   const State& state() const { return state_; }
   const RejectCounters& rejected() const { return rejected_; }
