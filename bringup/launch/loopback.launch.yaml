@@ -9,6 +9,11 @@ vars:
   TRAJECTORY: helix
   DS_PORT: "11811"
   CFG: ${LAUNCH_DIR}/../uav1
+  # The config overlay loaded on top of each ${CFG} file: paper (nothing changed) or realistic
+  # (bringup/profiles/README.md); PROFILE_CFG names any other overlay folder.
+  PROFILE: paper
+  PROFILE_CFG: ${LAUNCH_DIR}/../profiles/${PROFILE}
+  RELAY_EXTRA: "playback=timed"     # one more --set for the relay, e.g. playback=on_arrival
   MPC_EXTRA: "solver=riccati"
   # DDS transports (bringup/dds/): udp-only.xml (default: ~7 % lower median latency than shared
   # memory on loopback in eight alternating flights, p99 no better; docs/results.md) or profiles.xml.
@@ -22,23 +27,23 @@ processes:
     ready: {log_contains: "Server is running"}
     ready_timeout_s: 15
   - name: vehicle
-    command: [edgefly-state-publisher, --config, "${CFG}/state_publisher.yaml"]
+    command: [edgefly-state-publisher, --config, "${CFG}/state_publisher.yaml", --config, "${PROFILE_CFG}/state_publisher.yaml"]
     after: [discovery]
     ready: {http: "http://127.0.0.1:9101/healthz"}
   - name: mpc
-    command: [edgefly-mpc, --config, "${CFG}/mpc.yaml", --set, "${MPC_EXTRA}"]
+    command: [edgefly-mpc, --config, "${CFG}/mpc.yaml", --config, "${PROFILE_CFG}/mpc.yaml", --set, "${MPC_EXTRA}"]
     after: [discovery]
     ready: {http: "http://127.0.0.1:9103/healthz"}
   - name: relay
-    command: [edgefly-command-relay, --config, "${CFG}/command_relay.yaml"]
+    command: [edgefly-command-relay, --config, "${CFG}/command_relay.yaml", --config, "${PROFILE_CFG}/command_relay.yaml", --set, "${RELAY_EXTRA}"]
     after: [discovery]
     ready: {http: "http://127.0.0.1:9104/healthz"}
   - name: recorder
-    command: [edgefly-recorder, --config, "${CFG}/recorder.yaml", --set, "output_dir=${RUN_DIR}", --duration, "${DURATION}"]
+    command: [edgefly-recorder, --config, "${CFG}/recorder.yaml", --config, "${PROFILE_CFG}/recorder.yaml", --set, "output_dir=${RUN_DIR}", --duration, "${DURATION}"]
     after: [vehicle, mpc, relay]
     ready: {http: "http://127.0.0.1:9105/healthz"}
     role: primary
   - name: reference
-    command: [edgefly-reference-generator, --config, "${CFG}/reference_generator.yaml", --set, "type=${TRAJECTORY}"]
+    command: [edgefly-reference-generator, --config, "${CFG}/reference_generator.yaml", --config, "${PROFILE_CFG}/reference_generator.yaml", --set, "type=${TRAJECTORY}"]
     after: [recorder]
     ready: {http: "http://127.0.0.1:9102/healthz"}

@@ -6,6 +6,11 @@ vars:
   DURATION: "25"
   TRAJECTORY: circle
   CFG: ${LAUNCH_DIR}/../uav1
+  # The config overlay loaded on top of each ${CFG} file: paper (nothing changed) or realistic
+  # (bringup/profiles/README.md); PROFILE_CFG names any other overlay folder.
+  PROFILE: paper
+  PROFILE_CFG: ${LAUNCH_DIR}/../profiles/${PROFILE}
+  RELAY_EXTRA: "playback=timed"     # one more --set for the relay, e.g. playback=on_arrival
   EDGE_IP: 10.213.7.1
 env:
   ROS_DISCOVERY_SERVER: "${EDGE_IP}:11811"
@@ -19,27 +24,27 @@ processes:
     ready_timeout_s: 15
   - name: mpc
     netns: ${NS_EDGE}
-    command: [edgefly-mpc, --config, "${CFG}/mpc.yaml"]
+    command: [edgefly-mpc, --config, "${CFG}/mpc.yaml", --config, "${PROFILE_CFG}/mpc.yaml"]
     after: [discovery]
     ready: {delay_s: 0.5}
   - name: vehicle
     netns: ${NS_ROBOT}
-    command: [edgefly-state-publisher, --config, "${CFG}/state_publisher.yaml"]
+    command: [edgefly-state-publisher, --config, "${CFG}/state_publisher.yaml", --config, "${PROFILE_CFG}/state_publisher.yaml"]
     after: [discovery]
     ready: {delay_s: 0.5}
   - name: relay
     netns: ${NS_ROBOT}
-    command: [edgefly-command-relay, --config, "${CFG}/command_relay.yaml"]
+    command: [edgefly-command-relay, --config, "${CFG}/command_relay.yaml", --config, "${PROFILE_CFG}/command_relay.yaml", --set, "${RELAY_EXTRA}"]
     after: [discovery]
     ready: {delay_s: 0.5}
   - name: recorder
     netns: ${NS_ROBOT}
-    command: [edgefly-recorder, --config, "${CFG}/recorder.yaml", --set, "output_dir=${RUN_DIR}", --duration, "${DURATION}"]
+    command: [edgefly-recorder, --config, "${CFG}/recorder.yaml", --config, "${PROFILE_CFG}/recorder.yaml", --set, "output_dir=${RUN_DIR}", --duration, "${DURATION}"]
     after: [vehicle, mpc, relay]
     ready: {delay_s: 0.5}
     role: primary
   - name: reference
     netns: ${NS_ROBOT}
-    command: [edgefly-reference-generator, --config, "${CFG}/reference_generator.yaml", --set, "type=${TRAJECTORY}"]
+    command: [edgefly-reference-generator, --config, "${CFG}/reference_generator.yaml", --config, "${PROFILE_CFG}/reference_generator.yaml", --set, "type=${TRAJECTORY}"]
     after: [recorder]
     ready: {delay_s: 0.3}

@@ -7,32 +7,37 @@ vars:
   DURATION: "40"
   TRAJECTORY: helix
   CFG: ${LAUNCH_DIR}/../uav1
+  # The config overlay loaded on top of each ${CFG} file: paper (nothing changed) or realistic
+  # (bringup/profiles/README.md); PROFILE_CFG names any other overlay folder.
+  PROFILE: paper
+  PROFILE_CFG: ${LAUNCH_DIR}/../profiles/${PROFILE}
+  RELAY_EXTRA: "playback=timed"     # one more --set for the relay, e.g. playback=on_arrival
   MPC_EXTRA: "delay.compensation=true"
   DDS_PROFILE: udp-only.xml         # or profiles.xml (shared memory + UDPv4), as loopback.launch.yaml
 env:
   FASTRTPS_DEFAULT_PROFILES_FILE: "${LAUNCH_DIR}/../dds/${DDS_PROFILE}"
 processes:
   - name: link
-    command: [edgefly-link-emulator, --config, "${CFG}/link_emulator.yaml", --set, dds.discovery=simple,
+    command: [edgefly-link-emulator, --config, "${CFG}/link_emulator.yaml", --config, "${PROFILE_CFG}/link_emulator.yaml", --set, dds.discovery=simple,
               --set, "output_json=${RUN_DIR}/link_emulator.json"]
     ready: {http: "http://127.0.0.1:9106/healthz"}
   - name: vehicle
-    command: [edgefly-state-publisher, --config, "${CFG}/state_publisher.yaml", --set, dds.discovery=simple, --domain-id, "0"]
+    command: [edgefly-state-publisher, --config, "${CFG}/state_publisher.yaml", --config, "${PROFILE_CFG}/state_publisher.yaml", --set, dds.discovery=simple, --domain-id, "0"]
     ready: {http: "http://127.0.0.1:9101/healthz"}
   - name: mpc
-    command: [edgefly-mpc, --config, "${CFG}/mpc.yaml", --set, dds.discovery=simple, --domain-id, "1", --set, "${MPC_EXTRA}"]
+    command: [edgefly-mpc, --config, "${CFG}/mpc.yaml", --config, "${PROFILE_CFG}/mpc.yaml", --set, dds.discovery=simple, --domain-id, "1", --set, "${MPC_EXTRA}"]
     ready: {http: "http://127.0.0.1:9103/healthz"}
   - name: relay
-    command: [edgefly-command-relay, --config, "${CFG}/command_relay.yaml", --set, dds.discovery=simple, --domain-id, "0"]
+    command: [edgefly-command-relay, --config, "${CFG}/command_relay.yaml", --config, "${PROFILE_CFG}/command_relay.yaml", --set, "${RELAY_EXTRA}", --set, dds.discovery=simple, --domain-id, "0"]
     ready: {http: "http://127.0.0.1:9104/healthz"}
   - name: recorder
-    command: [edgefly-recorder, --config, "${CFG}/recorder.yaml", --set, dds.discovery=simple, --domain-id, "0",
+    command: [edgefly-recorder, --config, "${CFG}/recorder.yaml", --config, "${PROFILE_CFG}/recorder.yaml", --set, dds.discovery=simple, --domain-id, "0",
               --set, "output_dir=${RUN_DIR}", --duration, "${DURATION}"]
     after: [link, vehicle, mpc, relay]
     ready: {http: "http://127.0.0.1:9105/healthz"}
     role: primary
   - name: reference
-    command: [edgefly-reference-generator, --config, "${CFG}/reference_generator.yaml", --set, dds.discovery=simple,
+    command: [edgefly-reference-generator, --config, "${CFG}/reference_generator.yaml", --config, "${PROFILE_CFG}/reference_generator.yaml", --set, dds.discovery=simple,
               --domain-id, "0", --set, "type=${TRAJECTORY}"]
     after: [recorder]
     ready: {http: "http://127.0.0.1:9102/healthz"}

@@ -123,13 +123,15 @@ int run(int argc, char** argv, const Identity& id, const DeclareFn& declare, con
             1e7);
   common.dds.bind(table);
 
-  std::string config_path;
+  std::vector<std::string> config_paths;
   std::vector<std::string> overrides;
   bool print_config = false, print_schema = false, print_keys = false;
   std::string ns_flag, discovery_flag, transport_flag, log_flag;
   int domain_flag = -1, metrics_flag = -1;
   double duration_flag = -1;
-  cli.add_option("-c,--config", config_path, "YAML config file (keys: --print-config)");
+  cli.add_option("-c,--config", config_paths,
+                 "YAML config file (keys: --print-config); repeatable: a later file overrides the keys it sets (a "
+                 "profile on top of a base config); relative paths in any of them resolve from the first");
   cli.add_option("-s,--set", overrides, "override a config key, KEY=VALUE (repeatable)");
   cli.add_option("-n,--namespace", ns_flag, "vehicle namespace (config: namespace)");
   cli.add_option("--domain-id", domain_flag, "DDS domain id (config: dds.domain_id)");
@@ -167,7 +169,7 @@ int run(int argc, char** argv, const Identity& id, const DeclareFn& declare, con
   if (duration_flag >= 0) overrides.push_back("duration_s=" + std::to_string(duration_flag));
   if (!log_flag.empty()) overrides.push_back("log_level=" + log_flag);
   try {
-    table.load_or_throw(config_path, overrides);
+    table.load_or_throw(config_paths, overrides);
   } catch (const params::ConfigError& e) {
     std::cerr << id.executable << ": invalid configuration:\n" << e.what() << "\n";
     return 2;
@@ -177,7 +179,7 @@ int run(int argc, char** argv, const Identity& id, const DeclareFn& declare, con
     return 0;
   }
 
-  common.config_path = config_path;
+  common.config_path = config_paths.empty() ? std::string() : config_paths.front();
   start_signal_watcher();
   try {
     Context ctx(id, common);

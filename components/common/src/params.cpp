@@ -276,8 +276,16 @@ std::vector<std::string> Table::validate() const {
 
 void Table::load_or_throw(const std::string& yaml_path, const std::vector<std::string>& overrides,
                           const std::string& root) {
+  load_or_throw(yaml_path.empty() ? std::vector<std::string>{} : std::vector<std::string>{yaml_path}, overrides, root);
+}
+
+void Table::load_or_throw(const std::vector<std::string>& yaml_paths, const std::vector<std::string>& overrides,
+                          const std::string& root) {
   std::vector<std::string> errors;
-  if (!yaml_path.empty()) errors = load_yaml_file(yaml_path, root);
+  for (const auto& path : yaml_paths) {
+    auto e = load_yaml_file(path, root);
+    errors.insert(errors.end(), e.begin(), e.end());
+  }
   for (const auto& o : overrides) {
     auto e = set(o);
     errors.insert(errors.end(), e.begin(), e.end());

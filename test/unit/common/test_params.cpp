@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 using edgefly::params::Table;
 
 namespace {
@@ -96,4 +98,37 @@ TEST(CommonParams, JsonSchemaCarriesRangesAndEnums) {
   EXPECT_NE(js.find("\"minimum\": 1, \"maximum\": 1000"), std::string::npos) << js;
   EXPECT_NE(js.find("\"enum\": [\"a\", \"b\"]"), std::string::npos);
   EXPECT_NE(js.find("\"additionalProperties\": false"), std::string::npos);
+}
+
+// A profile on top of a base config (--config base --config profile): the later file overrides the
+// keys it sets and keeps the rest; the overrides come last; an error names the file it is in.
+TEST(CommonParams, LaterConfigFilesOverrideTheKeysTheySet) {
+  const std::string dir = ::testing::TempDir();
+  const std::string base = dir + "/edgefly_params_base.yaml", profile = dir + "/edgefly_params_profile.yaml",
+                    bad = dir + "/edgefly_params_bad.yaml";
+  std::ofstream(base) << "loop: {rate_hz: 50, n: 7}\nmode: a\n";
+  std::ofstream(profile) << "# only what the profile changes\nloop: {n: 9}\n";
+  std::ofstream(bad) << "loop: {m: 1}\n";
+  Sample s;
+  Table t;
+  s.bind(t);
+  t.load_or_throw(std::vector<std::string>{base, profile}, {"mode=b"});
+  EXPECT_DOUBLE_EQ(s.rate_hz, 50.0);  // from the base
+  EXPECT_EQ(s.n, 9);                  // the profile's
+  EXPECT_EQ(s.mode, "b");             // the override's
+  // Positive control: the base alone keeps its own n.
+  Sample only;
+  Table u;
+  only.bind(u);
+  u.load_or_throw(std::vector<std::string>{base}, {});
+  EXPECT_EQ(only.n, 7);
+  Sample e;
+  Table v;
+  e.bind(v);
+  try {
+    v.load_or_throw(std::vector<std::string>{base, bad}, {});
+    ADD_FAILURE() << "an unknown key in the second file must be refused";
+  } catch (const edgefly::params::ConfigError& err) {
+    EXPECT_NE(std::string(err.what()).find(bad + ": loop.m: unknown key"), std::string::npos) << err.what();
+  }
 }

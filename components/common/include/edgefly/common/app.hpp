@@ -46,7 +46,7 @@ struct CommonOptions {
   std::string metrics_bind = "127.0.0.1";
   double duration_s = 0.0;          // 0 = run until a signal
   dds::ParticipantOptions dds;
-  std::string config_path;          // the --config file ("" if none); not a config key
+  std::string config_path;          // the first --config file ("" if none): relative paths resolve from it
 };
 
 class Context {

@@ -61,6 +61,10 @@ class Table {
   /// every problem at once.
   void load_or_throw(const std::string& yaml_path, const std::vector<std::string>& overrides,
                      const std::string& root = "");
+  /// The same with several files, loaded in order: a later file overrides the keys it sets (a
+  /// profile on top of a base config), the overrides come last.
+  void load_or_throw(const std::vector<std::string>& yaml_paths, const std::vector<std::string>& overrides,
+                     const std::string& root = "");
 
   // ---- documentation
   std::string markdown() const;     // a table: key, type, default, range, help

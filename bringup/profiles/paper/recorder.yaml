@@ -1,0 +1,1 @@
+# The paper's profile: bringup/uav1/recorder.yaml as it is, nothing overridden (see ../README.md).
