@@ -20,3 +20,8 @@ foreach(mode IN ITEMS circle failsafe robot)
     ENVIRONMENT "EDGEFLY_BIN=${PROJECT_BINARY_DIR}/bin")
 endforeach()
 add_subdirectory(identify)
+
+# The tolerance sweep's ablation modes are what they say (edge uncompensated, edge compensated, onboard).
+add_test(NAME integration.ablation COMMAND bash ${PROJECT_SOURCE_DIR}/test/integration/ablation.sh)
+set_tests_properties(integration.ablation PROPERTIES LABELS integration TIMEOUT 240 RUN_SERIAL TRUE
+  ENVIRONMENT "EDGEFLY_BIN=${PROJECT_BINARY_DIR}/bin")
