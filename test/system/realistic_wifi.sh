@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# System test: 20 s of the realistic profile (bringup/profiles/realistic: VIO-like odometry noise,
+# 3 m/s wind with 1 m/s gusts, the 5 s circle at 15-21 degrees of tilt) over the emulated WiFi of
+# that profile (heavy-tailed jitter, loss bursts, random outages), delay compensation on. Asserts
+# bounded tracking on the true state and a complete timing chain. The bounds come from the
+# tolerance sweep's realistic-WiFi point (docs/results.md, "Tolerance sweep"): the largest RMS and
+# max error of its compensated flights, with the margin stated below.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/../.." && pwd)
+bin="${EDGEFLY_BIN:-$root/build/bin}"
+cd "$root"
+export PATH="$bin:$PATH"
+export EDGEFLY_DDS_INTERFACES="${EDGEFLY_DDS_INTERFACES-127.0.0.1}"
+run="st-realistic-wifi-$$"
+# Sweep (scripts/bench-tolerance --quick --seeds 2: 2 seeds x 14 s, realistic WiFi, edge-comp; runs
+# kept in docs/figures/tolerance-quick): RMS 0.102 / 0.168 m, max 0.145 / 0.244 m. Bounds: the worst
+# seed x 1.5 (the two seeds differ by 1.6x: flown while the machine compiled, load average ~20).
+rms_max=0.25           # = 0.168 x 1.5
+max_error_max=0.37     # = 0.244 x 1.5
+timeout 150 edgefly-launch bringup/launch/wifi.launch.yaml --color never --var PROFILE=realistic \
+  --var TRAJECTORY=circle --var DURATION=20 --var RUN_NAME="$run"
+# The relay may COAST through an outage of the link (they are part of the profile); it must not need
+# its own position hold for long, and must end NOMINAL.
+python3 test/tools/check_run.py "runs/$run" --rms-max "$rms_max" --max-error-max "$max_error_max" --chain-min 0.99 \
+  --final-state NOMINAL --states-exclude LAND --min-commands 800
+# The score is on the exact state, and the link really was the realistic one.
+python3 - "runs/$run" <<'PY'
+import json, sys
+run = sys.argv[1]
+s = json.load(open(f"{run}/summary.json"))
+link = json.load(open(f"{run}/link_emulator.json"))
+ok = True
+def check(name, value, good, bound):
+    global ok
+    print(f"  {'ok  ' if good else 'FAIL'} {name}: {value} ({bound})")
+    ok &= good
+check("tracking scored on", s["tracking"].get("odometry_topic"), s["tracking"].get("odometry_topic") == "ground_truth/odometry",
+      "== ground_truth/odometry")
+spikes = link["uplink"]["delay_spikes"] + link["downlink"]["delay_spikes"]
+check("delay spikes drawn (both directions)", spikes, spikes > 0, "> 0: the heavy tail is on")
+lost = link["uplink"]["lost_in_burst"] + link["downlink"]["lost_in_burst"]
+check("samples lost in bursts", lost, lost > 0, "> 0: the Gilbert-Elliott chain is on")
+sys.exit(0 if ok else 1)
+PY
