@@ -1,9 +1,12 @@
 # TEST: the robot side alone (vehicle, reference, relay, recorder) fed by the test-only
-# edgefly-fake-mpc, which sends PD hover plans to (0, 0, 2 m) and falls silent after SILENT_AFTER s.
+# edgefly-fake-mpc, which sends PD hover plans to (0, 0, 2 m) and falls silent after SILENT_AFTER s
+# (it logs that moment on the wall clock, fault_wall_ns=...). The relay publishes its status every tick
+# (STATUS_RATE_HZ), so the recorder sees each failsafe transition within 10 ms.
 run_dir: runs/${RUN_NAME}
 vars:
   DURATION: "30"
   SILENT_AFTER: "14"
+  STATUS_RATE_HZ: "100"
   DS_PORT: "11811"
   CFG: ${LAUNCH_DIR}/../uav1
 env:
@@ -18,7 +21,7 @@ processes:
     after: [discovery]
     ready: {http: "http://127.0.0.1:9101/healthz"}
   - name: relay
-    command: [edgefly-command-relay, --config, "${CFG}/command_relay.yaml"]
+    command: [edgefly-command-relay, --config, "${CFG}/command_relay.yaml", --set, "status_rate_hz=${STATUS_RATE_HZ}"]
     after: [discovery]
     ready: {http: "http://127.0.0.1:9104/healthz"}
   - name: recorder

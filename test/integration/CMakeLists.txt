@@ -11,12 +11,13 @@ target_link_libraries(edgefly_roundtrip_test PRIVATE edgefly::common edgefly_tes
 target_include_directories(edgefly_roundtrip_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(edgefly_roundtrip_test PRIVATE EDGEFLY_MSG_ECHO_BIN="$<TARGET_FILE:edgefly-msg-echo>")
 add_dependencies(edgefly_roundtrip_test edgefly-msg-echo)
-gtest_discover_tests(edgefly_roundtrip_test PROPERTIES LABELS integration TIMEOUT 120 DISCOVERY_TIMEOUT 30)
+gtest_discover_tests(edgefly_roundtrip_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" LABELS integration TIMEOUT 120 DISCOVERY_TIMEOUT 30)
 
-# The closed loop through the launcher (real processes, real DDS, discovery server on loopback).
+# The closed loop through the launcher (real processes, real DDS, discovery server on loopback),
+# beside the host-stall monitor (test/cmake/EdgeflyTimedTest.cmake).
 foreach(mode IN ITEMS circle failsafe robot)
-  add_test(NAME integration.closed_loop.${mode} COMMAND bash ${PROJECT_SOURCE_DIR}/test/integration/closed_loop.sh ${mode})
-  set_tests_properties(integration.closed_loop.${mode} PROPERTIES LABELS integration TIMEOUT 200 RUN_SERIAL TRUE
-    ENVIRONMENT "EDGEFLY_BIN=${PROJECT_BINARY_DIR}/bin")
+  edgefly_timed_test(NAME integration.closed_loop.${mode}
+    COMMAND bash ${PROJECT_SOURCE_DIR}/test/integration/closed_loop.sh ${mode}
+    LABELS integration TIMEOUT 200 ENVIRONMENT "EDGEFLY_BIN=${PROJECT_BINARY_DIR}/bin")
 endforeach()
 add_subdirectory(identify)

@@ -1,7 +1,7 @@
-# System tests: network namespaces, docker compose, helm render + smoke.
-add_test(NAME system.netns_loop COMMAND bash ${PROJECT_SOURCE_DIR}/test/system/netns_loop.sh)
-set_tests_properties(system.netns_loop PROPERTIES LABELS system TIMEOUT 200 RUN_SERIAL TRUE
-  ENVIRONMENT "EDGEFLY_BIN=${PROJECT_BINARY_DIR}/bin")
+# System tests: network namespaces, docker compose, helm render + smoke. The timed ones (flights)
+# run beside the host-stall monitor: edgefly_timed_test (test/cmake/EdgeflyTimedTest.cmake).
+edgefly_timed_test(NAME system.netns_loop COMMAND bash ${PROJECT_SOURCE_DIR}/test/system/netns_loop.sh
+  LABELS system TIMEOUT 200 ENVIRONMENT "EDGEFLY_BIN=${PROJECT_BINARY_DIR}/bin")
 
 add_test(NAME system.helm.lint   COMMAND bash ${PROJECT_SOURCE_DIR}/test/system/helm/lint.sh)
 add_test(NAME system.helm.schema COMMAND bash ${PROJECT_SOURCE_DIR}/test/system/helm/schema.sh)
@@ -13,19 +13,19 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fleet/CMakeLists.txt)
 endif()
 
 # docker compose system tests (containers/, docs/deploy-docker.md). The first one builds the image
-# (containers/build-images: offline base when needed; cached afterwards), hence the timeout.
+# (containers/build-images: offline base when needed; cached afterwards), hence the timeout (per
+# attempt; a STALL flies it once more, with the image then cached).
 foreach(t IN ITEMS compose_loop compose_restart compose_fleet)
-  add_test(NAME system.docker.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker/${t}.sh)
-  set_tests_properties(system.docker.${t} PROPERTIES LABELS system TIMEOUT 4200 RUN_SERIAL TRUE)
+  edgefly_timed_test(NAME system.docker.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker/${t}.sh
+    LABELS system TIMEOUT 4200)
 endforeach()
 # The same crash with the hot-standby replica running (compose profile standby).
-add_test(NAME system.docker.compose_standby COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker/compose_restart.sh)
-set_tests_properties(system.docker.compose_standby PROPERTIES LABELS system TIMEOUT 4200 RUN_SERIAL TRUE
-  ENVIRONMENT "EDGEFLY_RESTART_STANDBY=1")
+edgefly_timed_test(NAME system.docker.compose_standby COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker/compose_restart.sh
+  LABELS system TIMEOUT 4200 ENVIRONMENT "EDGEFLY_RESTART_STANDBY=1")
 # The fault-injection suite (docs/resilience.md); the fuzz run is registered from test/fuzz.
 add_subdirectory(resilience)
 
 # The chart's rendered pod specs started as containers under Docker (after the docker tests built
 # the image; smoke.sh builds it itself if it is missing).
-add_test(NAME system.helm.smoke COMMAND bash ${PROJECT_SOURCE_DIR}/test/system/helm/smoke.sh)
-set_tests_properties(system.helm.smoke PROPERTIES LABELS system TIMEOUT 3900 RUN_SERIAL TRUE)
+edgefly_timed_test(NAME system.helm.smoke COMMAND bash ${PROJECT_SOURCE_DIR}/test/system/helm/smoke.sh
+  LABELS system TIMEOUT 3900)

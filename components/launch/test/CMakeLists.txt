@@ -5,4 +5,4 @@ target_compile_definitions(edgefly_launch_integration_tests PRIVATE
   EDGEFLY_LAUNCH_BIN="$<TARGET_FILE:edgefly-launch>")
 add_dependencies(edgefly_launch_integration_tests edgefly-launch)
 gtest_discover_tests(edgefly_launch_integration_tests
-  PROPERTIES LABELS integration TIMEOUT 30)
+  PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" LABELS integration TIMEOUT 30)

@@ -30,18 +30,7 @@ code=$(docker inspect -f '{{.State.ExitCode}}' "$sim")
 [ "$code" = 0 ] || { docker logs --tail 30 "$sim"; fail "fleet-sim exited with $code"; }
 log "fleet-sim done (exit 0)"
 check_security_logs mpc-fleet fleet-sim
-run="$EDGEFLY_RUNS_DIR/$EDGEFLY_RUN_NAME"
-for k in 1 2 3 4; do
-  echo "uav$k:"
-  python3 "$REPO_ROOT/test/tools/check_run.py" "$run/uav$k" --rms-max 0.10 --chain-min 0.99 \
-    --final-state NOMINAL --states-exclude FALLBACK,LAND --gap-max-ms 200 --min-commands 1000 || CHECK_FAILED=1
-done
-python3 - "$run" <<'PY' || CHECK_FAILED=1
-import json, sys
-alts = [json.load(open(f"{sys.argv[1]}/uav{k}/summary.json"))["layout"]["altitude_m"] for k in range(1, 5)]
-ok = len(set(round(a, 3) for a in alts)) == 4
-print(f"{'ok  ' if ok else 'FAIL'} distinct altitudes: {alts}")
-sys.exit(0 if ok else 1)
-PY
-[ "$CHECK_FAILED" = 0 ] || fail "the fleet did not fly as required (numbers above)"
-log "pass"
+# Every vehicle's checks (check_run.py), then four distinct altitudes (check_fleet.py); 0 / 1 / 3.
+verdict check_fleet.py "$EDGEFLY_RUNS_DIR/$EDGEFLY_RUN_NAME" --vehicles 4 --rms-max 0.10 --chain-min 0.99 \
+  --final-state NOMINAL --states-exclude FALLBACK,LAND --gap-max-ms 200 --min-commands 1000
+finish "the fleet did not fly as required"

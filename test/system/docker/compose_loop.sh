@@ -3,9 +3,10 @@
 # (containers/build-images; cached layers when the sources did not change), brings up the edge
 # (discovery server, MPC) and the simulated robot (vehicle, relay, reference: a circle) with host
 # networking, records EDGEFLY_LOOP_FLIGHT_S (default 20) s of flight, and checks the recorder's summary.json:
-#   relay.accepted > 0, tracking.rms_error_after_ramp_m < 0.15, timing.complete_chain_fraction
-#   >= 0.99, relay.final_state NOMINAL, and (with the default DDS Security on) that every component
-#   logged security on with simple discovery.
+#   (test/tools/check_run.py, each with its sample count) commands accepted, RMS error after the
+#   ramp <= 0.15 m, complete timing chain >= 0.99, relay final state NOMINAL; and (with the default
+#   DDS Security on) that every component logged security on with simple discovery. Exit 0 / 1 / 3
+#   (STALL: a failed timing check over a measured host stall).
 # Removes every container it made (trap), also on failure. Env: see lib.sh; EDGEFLY_DDS_PROFILE
 # (profiles.xml | udp-only.xml) and EDGEFLY_IPC (host | private) select the transport.
 # shellcheck source=test/system/docker/lib.sh
@@ -20,15 +21,10 @@ stop_recorder
 log "transport: ipc $EDGEFLY_IPC, DDS profile $EDGEFLY_DDS_PROFILE"
 echo "     rtt_ms median $(j timing.rtt_ms.median) p99 $(j timing.rtt_ms.p99) (n=$(j timing.rtt_ms.count)), solve_ms median $(j timing.solve_ms.median)"
 echo "     states_visited $(j relay.states_visited), max_command_gap_ms $(j relay.max_command_gap_ms)"
-check relay.accepted "$(j relay.accepted)" '>' 0
-check tracking.rms_error_after_ramp_m "$(j tracking.rms_error_after_ramp_m)" '<' 0.15
-check timing.complete_chain_fraction "$(j timing.complete_chain_fraction)" '>=' 0.99
-final=$(j relay.final_state)
-if [ "$final" = NOMINAL ]; then echo "ok   relay.final_state = NOMINAL"; else echo "FAIL relay.final_state = $final (want NOMINAL)"; CHECK_FAILED=1; fi
+verdict check_run.py "$EDGEFLY_RUNS_DIR/$EDGEFLY_RUN_NAME" --rms-max 0.15 --chain-min 0.99 --final-state NOMINAL
 # The compose defaults (edgefly.env) fly with DDS Security on and simple discovery: say so, from the logs.
 check_security_logs mpc state-publisher command-relay reference-generator recorder
 # shellcheck disable=SC2046
 restarted=$(docker inspect -f '{{.Name}} {{.RestartCount}}' $(docker ps -aq --filter "label=com.docker.compose.project=$PROJECT") | awk '$2 != 0')
 [ -z "$restarted" ] || { echo "FAIL containers restarted during the run: $restarted"; CHECK_FAILED=1; }
-[ "$CHECK_FAILED" = 0 ] || fail "the loop did not close as required (numbers above)"
-log "PASS"
+finish "the loop did not close as required"

@@ -16,7 +16,8 @@
 # the host's load caused there is printed, not judged.
 # Why not `docker kill`: Docker records it as a manual stop and never restarts the container
 # (any restart policy); a crash is the process dying on its own, here a SIGKILL from the host.
-# Removes every container it made (trap), also on failure.
+# Verdicts by test/tools/check_run.py: exit 0 pass, 1 FAIL, 3 STALL (a failed timing check over a
+# measured host stall). Removes every container it made (trap), also on failure.
 # shellcheck source=test/system/docker/lib.sh
 source "$(dirname "$0")/lib.sh"
 standby=${EDGEFLY_RESTART_STANDBY:-0}
@@ -65,84 +66,29 @@ log "kill -> container running again: $(ms "$t_running") ms, -> healthy: $(ms "$
 sleep_until_flight $((kill_at + after))
 stop_recorder
 
-# kill -> first non-NOMINAL and -> first NOMINAL after it, on the recorder's clock (t_s = stamp -
-# t0; t0 from odometry.csv's t_s/stamp_ns pair; same host CLOCK_REALTIME as date +%s%N).
-# Also prints (stderr) every state change of the recording, on the kill's clock, so a state that the
-# checks below refuse can be placed (before the kill: start-up or host load; after: the failover).
-read -r t_detect_ms t_nominal_ms seq before gap_ms err_m < <(python3 - "$EDGEFLY_RUNS_DIR/$EDGEFLY_RUN_NAME" "$kill_ns" <<'PY'
-import csv, sys
-run, kill_ns = sys.argv[1], int(sys.argv[2])
-with open(run + "/odometry.csv") as f:
-    r = csv.reader(f); next(r); row = next(r)
-t0_ns = int(row[1]) - float(row[0]) * 1e9
-kill_s = (kill_ns - t0_ns) / 1e9
-detect = nominal = None
-seq, before, changes, last = [], [], [], None
-with open(run + "/relay_status.csv") as f:
-    for row in csv.DictReader(f):
-        t, st = float(row["t_s"]), row["state"]
-        if st != last:
-            changes.append("%s at %+.2f s" % (st, t - kill_s))
-            last = st
-        if t < kill_s:
-            if not before or before[-1] != st:
-                before.append(st)
-            continue
-        if not seq or seq[-1] != st:
-            seq.append(st)
-        if detect is None and st != "NOMINAL":
-            detect = t
-        elif detect is not None and nominal is None and st == "NOMINAL":
-            nominal = t
-f = lambda v: "never" if v is None else "%d" % round((v - kill_s) * 1000)
-# The fault's window, from 0.5 s before the kill to the end: the largest gap between the relay's
-# loop-timing rows (one per command it took) and the largest tracking error.
-def rows(name):
-    with open(run + "/" + name) as fh:
-        return [r for r in csv.DictReader(fh) if float(r["t_s"]) >= kill_s - 0.5]
-t = sorted(float(r["t_s"]) for r in rows("loop_timing.csv"))
-gap = max((b - a) * 1e3 for a, b in zip(t, t[1:])) if len(t) > 1 else float("inf")
-err = max((float(r["error_m"]) for r in rows("tracking.csv")), default=float("nan"))
-print("     relay state changes (time from the kill): " + ", ".join(changes), file=sys.stderr)
-print(f(detect), f(nominal), "->".join(seq) or "-", "->".join(before) or "-", "%.1f" % gap, "%.3f" % err)
-PY
-)
-echo "     rtt_ms median $(j timing.rtt_ms.median), states_visited $(j relay.states_visited), relay states before the kill: $before, after: $seq"
-echo "     kill -> relay left NOMINAL: $t_detect_ms ms; kill -> NOMINAL again: $t_nominal_ms ms; kill -> MPC healthy: $(ms "$t_healthy") ms"
-echo "     from 0.5 s before the kill: largest command gap $gap_ms ms, max error $err_m m (whole run: relay.max_command_gap_ms $(j relay.max_command_gap_ms), tracking.max_error_after_ramp_m $(j tracking.max_error_after_ramp_m))"
-visited=$(j relay.states_visited)
+# The verdicts, on the recorder's clock (test/tools/check_run.py; the kill's stamp is date +%s%N, the
+# same host CLOCK_REALTIME as the recorder's): the fault's window starts 0.5 s before the kill (the
+# largest command gap and the max error are taken from there on); the relay's state changes are
+# printed on the kill's clock, so a refused state can be placed (before the kill: start-up or host
+# load; after: the failover).
+echo "     rtt_ms median $(j timing.rtt_ms.median), states_visited $(j relay.states_visited); kill -> MPC healthy: $(ms "$t_healthy") ms"
+run_dir="$EDGEFLY_RUNS_DIR/$EDGEFLY_RUN_NAME"
+from_ns=$((kill_ns - 500000000))
 if [ "$standby" = 1 ]; then
-  # The failover is judged from the kill on. Before it the run is the baseline: a FALLBACK there is
-  # host load or start-up (no replica had died), reported, not the standby's doing.
-  if grep -qE 'FALLBACK|LAND' <<<"$seq"; then
-    echo "FAIL relay left NOMINAL/COAST with a standby running: after the kill $seq"; CHECK_FAILED=1
-  else echo "ok   relay stayed NOMINAL/COAST after the kill: $seq"; fi
-  if grep -qE 'FALLBACK|LAND' <<<"$before"; then
-    echo "note the baseline before the kill was not clean: $before (no replica had died yet: host load or start-up; the state changes above say when)"
-  fi
+  # The failover is judged from the kill's window on. Before it no replica had died: a FALLBACK there
+  # is host load or start-up, printed above, not the standby's doing.
+  verdict check_run.py "$run_dir" --fault-ns "$kill_ns" --from-ns "$from_ns" --states-exclude FALLBACK,LAND \
+    --gap-max-ms 100 --max-error-max 0.2 --final-state NOMINAL
   if grep -q '"mpc-standby"' <<<"$(j relay.active_controllers)"; then
     echo "ok   the standby was played: relay.active_controllers $(j relay.active_controllers)"
   else echo "FAIL the standby was never played: relay.active_controllers $(j relay.active_controllers)"; CHECK_FAILED=1; fi
-  check command_gap_around_kill_ms "$gap_ms" '<=' 100
-  check max_error_around_kill_m "$err_m" '<=' 0.2
   check RestartCount "$(docker inspect -f '{{.RestartCount}}' "$mpc")" '>=' 1
-  final=$(j relay.final_state)
-  if [ "$final" = NOMINAL ]; then echo "ok   relay.final_state = NOMINAL"; else echo "FAIL relay.final_state = $final (want NOMINAL)"; CHECK_FAILED=1; fi
-  [ "$CHECK_FAILED" = 0 ] || fail "hot-standby failover not as required (numbers above)"
-  log "PASS"
-  exit 0
+  finish "hot-standby failover not as required"
 fi
-# Both: the summary's set, and the states right after the kill (load alone can cause COAST blips).
-if grep -qE '"(COAST|FALLBACK)"' <<<"$visited" && grep -qE 'COAST|FALLBACK' <<<"$seq"; then
-  echo "ok   relay bridged the outage with COAST/FALLBACK: $seq (states_visited $visited)"
-else echo "FAIL relay did not go COAST/FALLBACK at the kill: after the kill $seq, states_visited $visited"; CHECK_FAILED=1; fi
-check max_error_around_kill_m "$err_m" '<=' 1.0
+# The relay bridged the outage (COAST or FALLBACK after the kill), kept the vehicle within 1 m, and
+# was NOMINAL again within 5 s of the kill. kill -> healthy is reported, not asserted: it adds the
+# health check's 1 s period and docker exec latency to the recovery the vehicle sees.
+verdict check_run.py "$run_dir" --fault-ns "$kill_ns" --from-ns "$from_ns" --states-include 'COAST|FALLBACK' \
+  --max-error-max 1.0 --recovery-max-s 5.0 --final-state NOMINAL
 check RestartCount "$(docker inspect -f '{{.RestartCount}}' "$mpc")" '>=' 1
-if [ "$t_nominal_ms" = never ]; then echo "FAIL the relay never returned to NOMINAL after the kill"; CHECK_FAILED=1
-else check recovery_kill_to_nominal_ms "$t_nominal_ms" '<=' 5000; fi
-# kill -> healthy is reported, not asserted: it adds the health check's 1 s period and docker
-# exec latency to the recovery the vehicle sees (kill -> NOMINAL, asserted above).
-final=$(j relay.final_state)
-if [ "$final" = NOMINAL ]; then echo "ok   relay.final_state = NOMINAL"; else echo "FAIL relay.final_state = $final (want NOMINAL)"; CHECK_FAILED=1; fi
-[ "$CHECK_FAILED" = 0 ] || fail "recovery from the MPC crash not as required (numbers above)"
-log "PASS"
+finish "recovery from the MPC crash not as required"

@@ -243,6 +243,27 @@ check() {
   fi
 }
 
+# The exit protocol of a timed test (test/tools/timed_test.py): 0 pass, 1 FAIL, 3 STALL.
+# shellcheck source=test/tools/verdict.sh
+source "$REPO_ROOT/test/tools/verdict.sh"
+# verdict RUN_FOLDER_OR_PARENT CHECK_SCRIPT ARGS...: runs test/tools/check_run.py (or check_fleet.py)
+# and folds its 0/1/3 into VERDICT_RC.
+VERDICT_RC=0
+verdict() {
+  local rc=0
+  python3 "$REPO_ROOT/test/tools/$1" "${@:2}" || rc=$?
+  VERDICT_RC=$(verdict_worst "$VERDICT_RC" "$rc")
+}
+# finish WHAT: ends the test: a FAIL (a bash check here, or a verdict's 1) exits 1; else a STALL
+# (every failed timing check overlapped a measured host stall) exits 3; else PASS.
+finish() {
+  local rc; rc=$(verdict_worst "$VERDICT_RC" "$CHECK_FAILED")
+  [ "$rc" != 1 ] || fail "$1 (numbers above)"
+  if [ "$rc" = 3 ]; then log "STALL: failures explained by measured host stalls (above)"; exit 3; fi
+  log "PASS"
+  exit 0
+}
+
 # check_security_logs SERVICE...: with security on (EDGEFLY_SECURITY_DIR != none), each service's log
 # must show its participant on DDS Security with simple discovery (the compose defaults).
 check_security_logs() {

@@ -14,9 +14,13 @@ Flights (faults within one flight are independent and separated in time):
   lossy     link emulator: 20 % loss and 50 ms jitter both ways for 30 s
 
 Only processes this script started are signalled, each by its pid (the launcher prints them).
+Every check verifies its sample count first. The checks are judged by test/tools/stalls.py against
+the stall monitor that test/tools/timed_test.py runs beside the suite ($EDGEFLY_STALL_LOG): a flight
+whose failed checks are all timing checks overlapping a measured host stall (STALL) is flown once
+more, and its STALLs are written to $EDGEFLY_TEST_SUMMARY; nothing else is ever flown again. A second
+STALL fails ("stalled twice: not judged"). Exit 0 when every case passed, else 1.
 """
 import argparse
-import csv
 import json
 import math
 import os
@@ -30,6 +34,15 @@ import time
 import urllib.request
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
+sys.path.insert(0, os.path.join(ROOT, "test", "tools"))
+import stalls  # noqa: E402  the rule that tells a host stall from a fault
+from check_run import check_gaps, check_max_error, check_states, MIN_TRACK_SAMPLES  # noqa: E402
+from run_folder import RunFolder, num  # noqa: E402
+
+# The suite's stall monitor ($EDGEFLY_STALL_LOG, set by test/tools/timed_test.py), loaded in main().
+MONITOR = None
+# Tracking samples a fault's window needs before its max error is judged: 1 s of 100 Hz odometry.
+MIN_WINDOW_TRACK = 100
 LAUNCH = os.path.join(ROOT, "bringup", "launch")
 CFG = os.path.join(ROOT, "bringup", "uav1")
 # Metrics ports of the suite's flights: not the bringup defaults 9101-9106, which other tests' flights
@@ -283,102 +296,67 @@ class Flight:
 # ---------------------------------------------------------------------------------------------------
 # Run folder analysis
 # ---------------------------------------------------------------------------------------------------
-def read_csv(path):
-    if not os.path.exists(path):
-        return []
-    with open(path) as f:
-        return list(csv.DictReader(f))
+class Run(RunFolder):
+    """A finished flight's run folder (test/tools/run_folder.py) plus the suite's events on its clock."""
 
-
-class Run:
     def __init__(self, flight):
-        self.flight = flight
-        d = flight.run_dir
-        self.dir = d
-        self.summary = json.load(open(os.path.join(d, "summary.json"))) if os.path.exists(os.path.join(d, "summary.json")) else None
-        odom = read_csv(os.path.join(d, "odometry.csv"))
-        # Recorder time 0 on the wall clock (t_s = stamp - t0); the median is immune to rogue rows.
-        offs = sorted(int(r["stamp_ns"]) - float(r["t_s"]) * 1e9 for r in odom[:2000]) if odom else [0]
-        self.t0_ns = offs[len(offs) // 2]
-        self.status = [(float(r["t_s"]), r) for r in read_csv(os.path.join(d, "relay_status.csv"))]
-        self.timing = sorted(((float(r["t_s"]), r) for r in read_csv(os.path.join(d, "loop_timing.csv"))),
-                             key=lambda x: x[0])
         # Rows far off the reference are a rogue's implausible odometry that the recorder also logged
         # (it trusts the wire); the vehicle cannot be 100 m off within a 20 s flight.
-        track = [(float(r["t_s"]), float(r["error_m"])) for r in read_csv(os.path.join(d, "tracking.csv"))]
-        self.polluted = sum(1 for _, e in track if e > 100.0)
-        self.track = sorted(((t, e) for t, e in track if e <= 100.0), key=lambda x: x[0])
-        self.att = [(float(r["t_s"]), r) for r in read_csv(os.path.join(d, "attitude_command.csv"))]
+        super().__init__(flight.run_dir, max_plausible_error_m=100.0)
+        self.flight = flight
+        if self.t0_ns is None:
+            raise RuntimeError(f"no odometry recorded in {self.dir} (see its logs/)")
 
     def t(self, label):
         """Recorder time [s] of the suite's event `label` (first match)."""
         for l, ns in self.flight.events:
             if l == label:
-                return (ns - self.t0_ns) / 1e9
+                return self.rel_s(ns)
         raise KeyError(label)
 
     def t_wall(self, ns):
-        return (ns - self.t0_ns) / 1e9
-
-    def window(self, t_from, t_to):
-        w = {}
-        gaps = [(b[0] - a[0]) * 1e3 for a, b in zip(self.timing, self.timing[1:]) if b[0] >= t_from and a[0] <= t_to]
-        w["gap_ms"] = max(gaps) if gaps else float("inf")
-        errs = [e for t, e in self.track if t_from <= t <= t_to]
-        w["max_error_m"] = max(errs) if errs else float("nan")
-        w["rms_error_m"] = math.sqrt(sum(e * e for e in errs) / len(errs)) if errs else float("nan")
-        seq = []
-        for t, r in self.status:
-            if t_from <= t <= t_to and (not seq or seq[-1] != r["state"]):
-                seq.append(r["state"])
-        w["states"] = seq
-        rows = [r for t, r in self.status if t_from <= t <= t_to]
-        w["final_state"] = rows[-1]["state"] if rows else "?"
-        w["first"], w["last"] = (rows[0], rows[-1]) if rows else ({}, {})
-        w["controllers"] = sorted({r["active_controller"] for r in rows if r["active_controller"]})
-        # Time from t_from until NOMINAL again after having left it.
-        left, back = None, None
-        for t, r in self.status:
-            if t < t_from or t > t_to:
-                continue
-            if r["state"] != "NOMINAL" and left is None:
-                left = t
-            if left is not None and r["state"] == "NOMINAL":
-                back = t
-                break
-        w["recovery_s"] = (back - t_from) if back is not None else (0.0 if left is None else float("inf"))
-        return w
-
-    def baseline(self):
-        """The fault-free stretch after the ramp-in and before the first fault: (clean, description).
-        A gap or a COAST there means the host starved the loop (other load), not that a fault did."""
-        settle = (self.summary or {}).get("tracking", {}).get("settle_s", 6.0)
-        times = [self.t_wall(ns) for _, ns in self.flight.events]
-        if not times or min(times) - settle < 1.0:
-            return True, "no baseline"
-        w = self.window(settle + 1.0, min(times) - 0.05)
-        clean = w["states"] == ["NOMINAL"] and w["gap_ms"] <= 100
-        return clean, f"baseline {fmt(min(times) - settle - 1.05, 1)} s before the first fault: states {w['states']}, " \
-                      f"max gap {fmt(w['gap_ms'], 0)} ms"
-
-    def delta(self, t_from, t_to, column):
-        rows = [r for t, r in self.status if t_from <= t <= t_to]
-        return int(rows[-1][column]) - int(rows[0][column]) if len(rows) >= 2 else 0
+        return self.rel_s(ns)
 
 
 # ---------------------------------------------------------------------------------------------------
 # Checks and the table
 # ---------------------------------------------------------------------------------------------------
 class Case:
-    def __init__(self, fault, flight_name):
-        self.fault, self.flight, self.checks, self.row = fault, flight_name, [], {}
+    """One fault's checks, judged by test/tools/stalls.py's rule against the suite's stall monitor:
+    a timing check (command gap, relay states, error after the fault, recovery time) that fails with
+    a measured host stall in its window is a STALL; any other failure is a FAIL."""
 
-    def check(self, what, value, ok, bound):
-        self.checks.append((what, value, bool(ok), bound))
+    def __init__(self, fault, flight_name):
+        self.fault, self.flight, self.row = fault, flight_name, {}
+        self.v = stalls.Verdict(MONITOR, label=fault, echo=False)
+
+    def check(self, what, value, ok, bound, timing=False, window=None, need_ms=0.0):
+        """window: (t_from, t_to) in recorder seconds of the run the case judges (self.run)."""
+        w = (self.run.wall_ns(window[0]), self.run.wall_ns(window[1])) if window else None
+        return self.v.check(what, value, ok, bound, timing=timing, window=w, need_ms=need_ms)
+
+    @property
+    def checks(self):
+        return self.v.checks
 
     @property
     def ok(self):
-        return bool(self.checks) and all(c[2] for c in self.checks)
+        return bool(self.v.checks) and not self.v.failed()
+
+    @property
+    def stalled(self):
+        """Failed, and every failure a STALL."""
+        return bool(self.v.failed()) and self.v.code() == 3
+
+    @property
+    def result(self):
+        return "pass" if self.ok else ("STALL" if self.stalled else "FAIL")
+
+
+def case(fault, flight_name, run):
+    c = Case(fault, flight_name)
+    c.run = run
+    return c
 
 
 def fmt(v, nd=3):
@@ -414,7 +392,7 @@ def table(cases):
         r = c.row or {"fault": c.fault, "gap_ms": float("nan"), "max_error_m": float("nan"), "states": "-",
                       "recovered": "-", "note": "did not run"}
         lines.append(f"| {r['fault']} | {fmt(r['gap_ms'], 0)} | {fmt(r['max_error_m'])} | {r['states']} | "
-                     f"{r['recovered']} | {r['note']} | {'pass' if c.ok else 'FAIL'} |")
+                     f"{r['recovered']} | {r['note']} | {c.result} |")
     return "\n".join(lines)
 
 
@@ -463,22 +441,22 @@ def fly_standby(suite):
 
 def check_standby(f, run):
     cases = []
-    c = Case("kill -9 primary MPC, standby running", "standby")
+    c = case("kill -9 primary MPC, standby running", "standby", run)
     t = run.t("kill -9 mpc-a")
     w = run.window(t, t + 4.0)
     after = run.window(t + 0.3, t + 1.0)
     add_row(c, w, w["final_state"] == "NOMINAL",
             f"controller_switches {w['first'].get('controller_switches', '?')} -> {w['last'].get('controller_switches', '?')}"
             f" (to mpc-b, back to the restarted mpc-a); played {', '.join(w['controllers'])}")
-    c.check("command gap [ms]", fmt(w["gap_ms"], 1), w["gap_ms"] <= 100, "<= 100")
-    c.check("relay states", w["states"], set(w["states"]) <= {"NOMINAL", "COAST"}, "only NOMINAL/COAST")
-    c.check("max error [m]", fmt(w["max_error_m"]), w["max_error_m"] <= 0.2, "<= 0.2")
+    check_gaps(c.v, run, 100, t, t + 4.0, name="command gap [ms]")
+    check_states(c.v, run, {"NOMINAL", "COAST"}, t, t + 4.0)
+    check_max_error(c.v, run, 0.2, t, t + 4.0, min_samples=MIN_WINDOW_TRACK)
     c.check("standby played after the kill", after["controllers"], "mpc-b" in after["controllers"], "mpc-b")
     n = run.delta(t - 0.5, t + 4.0, "controller_switches")
     c.check("controller switches", n, n >= 1, ">= 1")
     cases.append(c)
 
-    c = Case("kill a discovery server (1 of 2), restart a component (mpc-b), fail over to it", "standby")
+    c = case("kill a discovery server (1 of 2), restart a component (mpc-b), fail over to it", "standby", run)
     t_ds = run.t("kill -9 discovery server 0")
     t_k = run.t("kill -9 mpc-a again")
     w = run.window(t_ds, t_k + 3.0)
@@ -487,14 +465,14 @@ def check_standby(f, run):
     add_row(c, w, w["final_state"] == "NOMINAL",
             f"mpc-b restarted with server 1 only; after mpc-a's 2nd kill the relay played {', '.join(after['controllers'])}"
             f" (gap {fmt(wk['gap_ms'], 0)} ms)")
-    c.check("relay states", w["states"], set(w["states"]) <= {"NOMINAL", "COAST"}, "only NOMINAL/COAST")
+    check_states(c.v, run, {"NOMINAL", "COAST"}, t_ds, t_k + 3.0)
     m = f.data.get("mpc_b_match_after_ready_s", {})
     c.check("restarted mpc-b's command writer matched, after ready [s] (mpc-b / relay side)",
             " / ".join("never" if m.get(k) is None else fmt(m[k], 2) for k in ("mpc-b", "relay")),
             m.get("mpc-b") is not None and m.get("relay") is not None, "both within 10 s")
     c.check("rejoined replica plays", after["controllers"], "mpc-b" in after["controllers"], "mpc-b")
-    c.check("max error [m]", fmt(w["max_error_m"]), w["max_error_m"] <= 0.2, "<= 0.2")
-    c.check("command gap at that failover [ms]", fmt(wk["gap_ms"], 1), wk["gap_ms"] <= 100, "<= 100")
+    check_max_error(c.v, run, 0.2, t_ds, t_k + 3.0, min_samples=MIN_WINDOW_TRACK)
+    check_gaps(c.v, run, 100, t_k, t_k + 2.0, name="command gap at that failover [ms]")
     c.check("launcher exit", f.rc, f.rc == 0, "0")
     cases.append(c)
     return cases
@@ -525,15 +503,15 @@ def fly_upgrade(suite):
 
 
 def check_upgrade(f, run):
-    c = Case("zero-downtime upgrade: start mpc-b (strength 30) beside mpc-a (10), stop mpc-a", "upgrade")
+    c = case("zero-downtime upgrade: start mpc-b (strength 30) beside mpc-a (10), stop mpc-a", "upgrade", run)
     t1, t2 = run.t("start mpc-b"), run.t("SIGTERM mpc-a")
     w = run.window(t1, t2 + 3.0)
     end = run.window(t2 + 0.5, t2 + 3.0)
     add_row(c, w, w["final_state"] == "NOMINAL",
             f"relay played mpc-b {run.t('relay plays mpc-b') - t1:.1f} s after its start; mpc-a stopped by SIGTERM")
-    c.check("relay states", w["states"], w["states"] == ["NOMINAL"], "NOMINAL only")
-    c.check("command gap [ms]", fmt(w["gap_ms"], 1), w["gap_ms"] <= 100, "<= 100")
-    c.check("max error [m]", fmt(w["max_error_m"]), w["max_error_m"] <= 0.2, "<= 0.2")
+    check_states(c.v, run, {"NOMINAL"}, t1, t2 + 3.0)
+    check_gaps(c.v, run, 100, t1, t2 + 3.0, name="command gap [ms]")
+    check_max_error(c.v, run, 0.2, t1, t2 + 3.0, min_samples=MIN_WINDOW_TRACK)
     c.check("played at the end", end["controllers"], end["controllers"] == ["mpc-b"], "mpc-b")
     c.check("old version exit code", f.extra["mpc-a"].returncode, f.extra["mpc-a"].returncode == 0, "0 (clean stop)")
     c.check("launcher exit", f.rc, f.rc == 0, "0")
@@ -599,7 +577,7 @@ def unlist(x):
 
 def check_single(f, run):
     cases = []
-    c = Case("SIGSTOP the only MPC 2 s (hung), then SIGCONT", "single")
+    c = case("SIGSTOP the only MPC 2 s (hung), then SIGCONT", "single", run)
     t_stop, t_cont = run.t("SIGSTOP mpc"), run.t("SIGCONT mpc")
     w = run.window(t_stop, t_stop + 7.0)
     stale = run.delta(t_cont - 0.1, t_cont + 1.5, "rejected_stale") + run.delta(t_cont - 0.1, t_cont + 1.5, "rejected_order")
@@ -607,23 +585,27 @@ def check_single(f, run):
     add_row(c, w, w["final_state"] == "NOMINAL" and w["recovery_s"] < 6.0,
             f"NOMINAL again {w['recovery_s']:.2f} s after SIGSTOP; {stale} stale/out-of-order commands rejected after "
             f"SIGCONT (MPC's own age check off)")
+    c.v.count("relay status rows in the window", w["n_status"], 20)
     c.check("relay states", w["states"], {"COAST", "FALLBACK"} <= set(w["states"]), "COAST and FALLBACK")
-    c.check("max error [m]", fmt(w["max_error_m"]), w["max_error_m"] <= 1.0, "<= 1.0")
-    c.check("NOMINAL again", w["final_state"], w["final_state"] == "NOMINAL", "NOMINAL")
+    check_max_error(c.v, run, 1.0, t_stop, t_stop + 7.0, min_samples=MIN_WINDOW_TRACK)
+    c.check("NOMINAL again", w["final_state"], w["final_state"] == "NOMINAL", "NOMINAL", timing=True,
+            window=(t_cont, t_stop + 7.0))
     c.check("no command older than validation.max_age_s applied", len(applied_old), not applied_old, "0")
     cases.append(c)
 
-    c = Case("kill -9 the only MPC (launcher restarts it)", "single")
+    c = case("kill -9 the only MPC (launcher restarts it)", "single", run)
     t = run.t("kill -9 mpc")
     w = run.window(t, t + 7.0)
     add_row(c, w, w["final_state"] == "NOMINAL" and w["recovery_s"] < 6.0,
             f"NOMINAL again {w['recovery_s']:.2f} s after the kill (launcher restart_delay_s 1)")
+    c.v.count("relay status rows in the window", w["n_status"], 20)
     c.check("relay states", w["states"], {"COAST", "FALLBACK"} <= set(w["states"]), "COAST and FALLBACK")
-    c.check("max error [m]", fmt(w["max_error_m"]), w["max_error_m"] <= 1.0, "<= 1.0")
-    c.check("NOMINAL again", w["final_state"], w["final_state"] == "NOMINAL", "NOMINAL")
+    check_max_error(c.v, run, 1.0, t, t + 7.0, min_samples=MIN_WINDOW_TRACK)
+    c.check("NOMINAL again", w["final_state"], w["final_state"] == "NOMINAL", "NOMINAL", timing=True,
+            window=(t, t + 7.0))
     cases.append(c)
 
-    c = Case("rogue writer: garbage commands + odometry, 1 kHz each", "single")
+    c = case("rogue writer: garbage commands + odometry, 1 kHz each", "single", run)
     report = f.data.get("rogue_report", "")
     rep = json.load(open(report)) if os.path.exists(report) else None
     before = {k: unlist(v) for k, v in f.data.get("before", {}).items()}
@@ -678,8 +660,8 @@ def check_single(f, run):
            or not (2.0 * 1.5 - 1e-6 <= float(r["thrust_n"]) <= 20.0 * 1.5 + 1e-6)]
     c.check("relay outputs during the flood", f"{len(outs)} samples, {len(bad)} bad", bool(outs) and not bad,
             "all finite, within limits")
-    c.check("relay states", w["states"], set(w["states"]) <= {"NOMINAL", "COAST"}, "only NOMINAL/COAST")
-    c.check("max error [m]", fmt(w["max_error_m"]), w["max_error_m"] <= 0.2, "<= 0.2")
+    check_states(c.v, run, {"NOMINAL", "COAST"}, t_r0, t_r1 + 1.0)
+    check_max_error(c.v, run, 0.2, t_r0, t_r1 + 1.0, min_samples=MIN_WINDOW_TRACK)
     c.check("no crash: MPC restarts during the flood", f.data.get("restarts_after_rogue", 0) - 1,
             f.data.get("restarts_after_rogue", 0) == 1, "0")
     c.check("rogue exit code", f.extra["rogue"].returncode, f.extra["rogue"].returncode == 0, "0")
@@ -707,7 +689,7 @@ def fly_outage(suite, outage_s, name):
 
 def check_outage(f, run):
     outage_s = f.data["outage_s"]
-    c = Case(f"link outage {outage_s} s, both directions", f.name)
+    c = case(f"link outage {outage_s} s, both directions", f.name, run)
     # The emulator schedules the outage on its own clock (OUTAGE_START_S after it started, a few
     # hundred ms after the launcher printed "started link"): take the largest command gap near there.
     t_est = run.t("outage")
@@ -719,15 +701,24 @@ def check_outage(f, run):
     add_row(c, w, w["final_state"] == "NOMINAL",
             f"NOMINAL again {back - (t + outage_s):.2f} s after the link came back; failsafe.coast_max_s 0.8 "
             f"(the plan covers 1 s)")
+    c.v.count("commands accepted around the outage", len(near) + 1, 100)
     c.check("outage after the ramp-in", fmt(t, 1), t >= 8.0, ">= 8 s (recorder time)")
+    t_end = t + outage_s + 4.0
     if outage_s < 0.8:
-        c.check("relay states (ride-through)", w["states"], set(w["states"]) <= {"NOMINAL", "COAST"}, "only NOMINAL/COAST")
-        c.check("max error [m]", fmt(w["max_error_m"]), w["max_error_m"] <= 0.3, "<= 0.3")
+        check_states(c.v, run, {"NOMINAL", "COAST"}, t, t_end, name="relay states (ride-through)")
+        check_max_error(c.v, run, 0.3, t, t_end, min_samples=MIN_WINDOW_TRACK)
     else:
-        c.check("relay states", w["states"], "FALLBACK" in w["states"] and "LAND" not in w["states"], "FALLBACK, no LAND")
-    c.check("command gap [ms]", fmt(w["gap_ms"], 0), outage_s * 1e3 * 0.8 <= w["gap_ms"] <= outage_s * 1e3 + 300,
-            f"{outage_s * 800:.0f} .. {outage_s * 1000 + 300:.0f} (the outage, and no longer)")
-    c.check("NOMINAL again after the link is back [s]", fmt(back - (t + outage_s), 2), back - (t + outage_s) <= 1.0, "<= 1.0")
+        c.v.count("relay status rows in the window", w["n_status"], 20)
+        c.check("relay states", w["states"], "FALLBACK" in w["states"], "FALLBACK")
+        check_states(c.v, run, set(STATE_NAMES) - {"LAND"}, t, t_end, name="relay never LAND")
+    lo, hi = outage_s * 1e3 * 0.8, outage_s * 1e3 + 300
+    gap = w["gap_ms"]
+    c.check("command gap [ms], at least the outage", fmt(gap, 0), gap >= lo, f">= {lo:.0f}")
+    c.check("command gap [ms], and no longer", fmt(gap, 0), gap <= hi, f"<= {hi:.0f}", timing=True,
+            window=(t - 0.05, t + gap_s + 0.05), need_ms=gap - hi)
+    late = back - (t + outage_s)
+    c.check("NOMINAL again after the link is back [s]", fmt(late, 2), late <= 1.0, "<= 1.0", timing=True,
+            window=(t + outage_s, min(back, t_end)), need_ms=(late - 1.0) * 1e3)
     c.check("launcher exit", f.rc, f.rc == 0, "0")
     return [c]
 
@@ -743,19 +734,23 @@ def fly_lossy(suite):
 
 
 def check_lossy(f, run):
-    c = Case("20 % loss + 50 ms jitter both ways, 30 s after the ramp", "lossy")
+    c = case("20 % loss + 50 ms jitter both ways, 30 s after the ramp", "lossy", run)
     s = run.summary or {}
-    rms = s.get("tracking", {}).get("rms_error_after_ramp_m", float("nan"))
-    settle = s.get("tracking", {}).get("settle_s", 6.0)
+    rms = num(s.get("tracking", {}).get("rms_error_after_ramp_m"))
+    settle = run.t_settled()
     w = run.window(settle, 1e9)
     rtt = s.get("timing", {}).get("rtt_ms", {})
     add_row(c, w, w["final_state"] == "NOMINAL",
             f"RMS {fmt(rms)} m; RTT median {fmt(rtt.get('median', float('nan')), 1)} ms, p99 "
             f"{fmt(rtt.get('p99', float('nan')), 1)} ms; relay rejected {s.get('relay', {}).get('rejected')}; "
             f"relay validation.max_age_s 0.4, early_tolerance_s 0.15")
-    c.check("RMS error after ramp [m]", fmt(rms), rms <= 0.15, "<= 0.15")
-    c.check("flight after the ramp [s]", fmt(s.get("duration_s", 0) - settle, 1), s.get("duration_s", 0) - settle >= 29, ">= 29")
-    c.check("no LAND", states_text(w["states"]), "LAND" not in w["states"], "never LAND")
+    # Counts before bounds: at 20 % loss each way ~64 % of the 100 Hz cycles close (~1900 commands in 30 s).
+    if c.v.count("tracking samples after the ramp-in", w["n_track"], MIN_TRACK_SAMPLES):
+        c.check("RMS error after ramp [m]", fmt(rms) if math.isfinite(rms) else "no value (empty set)", rms <= 0.15, "<= 0.15")
+    c.v.count("commands accepted after the ramp-in", w["n_commands"], 1000)
+    c.check("flight after the ramp [s]", fmt(num(s.get("duration_s")) - settle, 1), num(s.get("duration_s")) - settle >= 29,
+            ">= 29")
+    check_states(c.v, run, set(STATE_NAMES) - {"LAND"}, settle, math.inf, name="relay never LAND")
     c.check("launcher exit", f.rc, f.rc == 0, "0")
     return [c]
 
@@ -805,6 +800,10 @@ def main():
             print(f"resilience: {exe} not found in {a.bin} (build it, or pass --bin / EDGEFLY_BIN)")
             return 2
     suite = Suite(os.path.abspath(a.bin), a.verbose, a.nice)
+    global MONITOR
+    MONITOR = stalls.load_monitor()
+    log(f"stall monitor: {MONITOR.path} ({MONITOR.header.get('policy')})" if MONITOR else
+        "no stall monitor (EDGEFLY_STALL_LOG unset): every timing failure is a FAIL")
     cases = []
     t_start = time.time()
     if a.recheck:
@@ -816,37 +815,47 @@ def main():
             for attempt in (1, 2):
                 wait_quiet(sorted(set(METRICS.values())), a.wait_ports_s)
                 t0 = time.time()
-                f, got, retry = None, [], None
+                f, got = None, []
                 try:
                     f = fly(suite)
                     run = f.finish()
                     got = check(f, run)
-                    clean, why = run.baseline()
-                    if not all(c.ok for c in got) and not clean and attempt == 1:
-                        retry = why
                 except Exception as e:  # a flight that cannot run or be checked is a failed case in the table
                     if f is not None and f.launcher is not None and f.launcher.poll() is None:
                         f.launcher.send_signal(signal.SIGTERM)
                         f.launcher.wait(timeout=30)
                     c = Case(f"{name}: flight failed ({type(e).__name__}: {e})", name)
-                    c.check("flight", str(e), False, "runs")
+                    c.v.check("flight", str(e), False, "runs")
                     got = [c]
                 log(f"{name}: {time.time() - t0:.0f} s")
-                if retry:
-                    # Only when the fault-free part of the flight was already disturbed: the host, not
-                    # the fault, decided the outcome. Once; a second failure stands.
-                    log(f"{name}: failed with a disturbed {retry}: flying it once more")
+                # The flight is flown once more only when its cases' every failure is a timing check
+                # whose window overlapped a measured host stall (test/tools/stalls.py); a FAIL stands.
+                stalled = [c for c in got if c.stalled]
+                failed = [c for c in got if not c.ok and not c.stalled]
+                again = bool(stalled) and not failed and attempt == 1
+                for c in stalled:
+                    for chk in c.v.failed():
+                        stalls.summary_line(f"STALL: system.resilience: {c.fault}: {chk.name}, {chk.why} "
+                                            f"(flight {name}, attempt {attempt}{'; flown once more' if again else ''})")
+                if again:
+                    log(f"{name}: every failure overlapped a measured host stall: flying it once more")
                     continue
+                for c in stalled:
+                    if attempt == 2:
+                        c.v.check("stalled twice: not judged", "STALL on both flights", False, "a judged flight")
+                        stalls.summary_line(f"FAIL: system.resilience: {c.fault}: stalled twice: not judged")
+                    c.row["note"] = (c.row.get("note", "") + " (STALL)").strip()
                 if attempt == 2:
                     for c in got:
-                        c.row["note"] = (c.row.get("note", "") + " (second flight: the first one's baseline was disturbed)").strip()
+                        c.row["note"] = (c.row.get("note", "") + " (second flight: the first one's failures were "
+                                         "host stalls)").strip()
                 cases += got
                 break
     print()
     for c in cases:
-        print(f"{'PASS' if c.ok else 'FAIL'} {c.fault}")
-        for what, value, ok, bound in c.checks:
-            print(f"   {'ok  ' if ok else 'FAIL'} {what}: {value} ({bound})")
+        print(f"{c.result.upper()} {c.fault}")
+        for chk in c.checks:
+            print(" " + chk.line())
     print()
     print(table(cases))
     print(f"\nresilience: {sum(c.ok for c in cases)}/{len(cases)} cases passed in {time.time() - t_start:.0f} s")
@@ -856,7 +865,8 @@ def main():
             fh.write(table(cases) + "\n")
         with open(os.path.splitext(a.out)[0] + ".json", "w") as fh:
             json.dump([{"fault": c.fault, "flight": c.flight, "ok": c.ok, "row": c.row,
-                        "checks": [{"what": w, "value": str(v), "ok": o, "bound": b} for w, v, o, b in c.checks]}
+                        "checks": [{"what": k.name, "value": str(k.value), "ok": k.ok, "verdict": k.verdict,
+                                    "bound": k.bound, "timing": k.timing, "why": k.why} for k in c.checks]}
                        for c in cases], fh, indent=2, default=str)
     return 0 if cases and all(c.ok for c in cases) else 1
 

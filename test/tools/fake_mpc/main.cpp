@@ -1,7 +1,8 @@
 // edgefly-fake-mpc: TEST ONLY. Stands in for the edge MPC so the robot side can be tested alone: on
 // every odometry sample it sends a 100-step hover plan toward a hold point, computed by a PD law
 // (not an optimiser), with the same stamps a real MPC sends. After --silent-after seconds it stops
-// sending (the process keeps running), which is what the relay's failsafe must handle.
+// sending (the process keeps running), which is what the relay's failsafe must handle; it logs that
+// moment once, on the wall clock (fault_wall_ns=...), for the test to time the failsafe from.
 #include "edgefly/common/app.hpp"
 #include "edgefly/common/clock.hpp"
 #include "edgefly/common/convert.hpp"
@@ -10,6 +11,7 @@
 #include <nav_msgs/msg/OdometryPubSubTypes.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <mutex>
 
@@ -55,10 +57,17 @@ int main(int argc, char** argv) {
         std::uint64_t seq = 0;
         const Eigen::Vector3d hold(config.hold_p_W[0], config.hold_p_W[1], config.hold_p_W[2]);
         std::mutex mutex;
+        std::atomic<bool> silent{false};
         dds::Reader<nav_msgs::msg::Odometry, nav_msgs::msg::OdometryPubSubType> reader(
             ctx.participant(), ctx.topic("odometry"), dds::Qos::state(),
             [&](const nav_msgs::msg::Odometry& m, const dds::SampleMeta&) {
-              if (config.silent_after_s > 0 && ctx.elapsed_s() > config.silent_after_s) return;
+              if (config.silent_after_s > 0 && ctx.elapsed_s() > config.silent_after_s) {
+                if (!silent.exchange(true)) {
+                  std::lock_guard<std::mutex> lock(mutex);
+                  ctx.log().info("TEST falling silent after command {} (fault_wall_ns={})", seq, now_wall_ns());
+                }
+                return;
+              }
               OdometrySample s;
               if (!convert::from_msg(m, s)) return;
               const TimeNs receive = now_wall_ns();

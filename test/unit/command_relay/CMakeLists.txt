@@ -6,4 +6,4 @@ add_executable(command_relay_core_test
   loop_timing_test.cpp
   relay_params_test.cpp)
 target_link_libraries(command_relay_core_test PRIVATE edgefly::relay_core edgefly::params GTest::gtest_main edgefly_warnings)
-gtest_discover_tests(command_relay_core_test PROPERTIES LABELS unit)
+gtest_discover_tests(command_relay_core_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" LABELS unit)

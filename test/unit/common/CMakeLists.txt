@@ -1,3 +1,3 @@
 add_executable(common_params_test test_params.cpp)
 target_link_libraries(common_params_test PRIVATE edgefly::params GTest::gtest_main edgefly_warnings)
-gtest_discover_tests(common_params_test PROPERTIES LABELS unit)
+gtest_discover_tests(common_params_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" LABELS unit)

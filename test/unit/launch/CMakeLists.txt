@@ -11,4 +11,4 @@ add_executable(edgefly_launch_unit_tests
   exec_plan_test.cpp
   output_lines_test.cpp)
 target_link_libraries(edgefly_launch_unit_tests PRIVATE edgefly_launch_core GTest::gtest_main edgefly_warnings)
-gtest_discover_tests(edgefly_launch_unit_tests PROPERTIES LABELS unit)
+gtest_discover_tests(edgefly_launch_unit_tests PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" LABELS unit)

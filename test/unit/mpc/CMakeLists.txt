@@ -2,9 +2,9 @@
 add_executable(edgefly_mpc_unit_tests test_model.cpp test_solvers.cpp test_controller.cpp)
 target_link_libraries(edgefly_mpc_unit_tests PRIVATE edgefly::mpc_core nlohmann_json::nlohmann_json
   GTest::gtest_main edgefly_warnings)
-gtest_discover_tests(edgefly_mpc_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
+gtest_discover_tests(edgefly_mpc_unit_tests PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" LABELS unit DISCOVERY_TIMEOUT 30)
 
 # Own binary: it replaces the global operator new to count allocations.
 add_executable(edgefly_mpc_alloc_tests test_no_alloc.cpp)
 target_link_libraries(edgefly_mpc_alloc_tests PRIVATE edgefly::mpc_core GTest::gtest_main edgefly_warnings)
-gtest_discover_tests(edgefly_mpc_alloc_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
+gtest_discover_tests(edgefly_mpc_alloc_tests PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" LABELS unit DISCOVERY_TIMEOUT 30)

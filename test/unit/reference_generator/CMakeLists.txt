@@ -6,4 +6,4 @@ add_executable(reference_generator_core_test
   validate_test.cpp)
 target_link_libraries(reference_generator_core_test PRIVATE edgefly::reference_core edgefly::params GTest::gtest_main
   edgefly_warnings)
-gtest_discover_tests(reference_generator_core_test PROPERTIES LABELS unit)
+gtest_discover_tests(reference_generator_core_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" LABELS unit)

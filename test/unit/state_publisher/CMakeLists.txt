@@ -7,4 +7,4 @@ add_executable(state_publisher_core_test
   test_vehicle.cpp)
 target_link_libraries(state_publisher_core_test PRIVATE edgefly::vehicle_core GTest::gtest_main edgefly_warnings)
 target_compile_definitions(state_publisher_core_test PRIVATE EDGEFLY_URDF_DIR="${PROJECT_SOURCE_DIR}/bringup/urdf")
-gtest_discover_tests(state_publisher_core_test TEST_PREFIX "state_publisher." PROPERTIES LABELS unit)
+gtest_discover_tests(state_publisher_core_test TEST_PREFIX "state_publisher." PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" LABELS unit)
