@@ -2,4 +2,4 @@
 add_executable(link_emulator_core_test link_model_test.cpp)
 target_link_libraries(link_emulator_core_test PRIVATE edgefly::link_core edgefly::recorder_core GTest::gtest_main
                       edgefly_warnings)
-gtest_discover_tests(link_emulator_core_test PROPERTIES LABELS unit)
+gtest_discover_tests(link_emulator_core_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" LABELS unit)
