@@ -26,8 +26,8 @@ import time
 # period; none of the suite's timing bounds is that tight (the tightest: a 3 ms RTT in the benchmark,
 # which has its own rule below; in the tests 10-20 ms RTT p99, 50 ms before COAST, 100-200 ms command
 # gaps, tens of ms on the failsafe's timing). So a shorter stall cannot explain a timing failure. At
-# SCHED_FIFO 99 ordinary load inside the VM does not reach 1 ms of oversleep (measured: see the
-# monitor's report in docs), so 10 ms is far above the monitor's own noise.
+# SCHED_FIFO 99, two nice-0 busy loops beside the monitor gave oversleeps of at most 9.8 ms on this VM
+# (docs/testing.md), so ordinary load inside the VM stays below it.
 MIN_STALL_MS = 10.0
 # How long a verdict waits for the monitor's file to reach the end of a window (the monitor appends
 # every 50 ms and writes a heartbeat every second).
