@@ -20,8 +20,9 @@ names the empty set. Timing checks and their windows (where a stall must fall to
                           cover the gap's excess over the bound
   max error               the ERROR_LEAD_S before the largest error
   relay states            (final NOMINAL, states excluded) each excursion from NOMINAL: from
-                          fresh_timeout before it left NOMINAL to the excursion's start; the stalls must
-                          cover the longest command gap there minus fresh_timeout
+                          fresh_timeout before it left NOMINAL to the excursion's start, widened to hold
+                          the longest command gap there (+-GAP_MARGIN_S); the stalls must cover that gap
+                          minus fresh_timeout
   failsafe timing         COAST, FALLBACK, LAND each late: from the previous transition to it
 Not timing (never re-judged): RMS error, counts, the chain fraction, states visited, the order of the
 failsafe states, final altitude, drift, the diagnostics' decimation, the hover hold.
@@ -94,13 +95,20 @@ def excursion_window(run, t_start, fresh_s=FRESH_TIMEOUT_S):
             break
         t_exit = t
     t0 = t_exit - fresh_s - GAP_MARGIN_S
+    t1 = t_start + GAP_MARGIN_S
     gaps = run.gaps(t0, t_start)
     longest = max((g for g, _, _ in gaps), default=(t_start - t0) * 1e3)
+    # The window holds the whole of the longest gap there (it may begin before t0 or end after
+    # t_start), widened by the gap margin: the stalls that must explain it may lie anywhere in it.
+    for g, ta, tb in gaps:
+        if g == longest:
+            t0, t1 = min(t0, ta - GAP_MARGIN_S), max(t1, tb + GAP_MARGIN_S)
     # Commands may stop altogether (no row after t0): the gap reaches at least to t_start.
     last = run.command_before(t_start)
     if last is not None and run.command_after(last) is None:
         longest = max(longest, (t_start - last) * 1e3)
-    return (run.wall_ns(t0), run.wall_ns(t_start + GAP_MARGIN_S)), max(0.0, longest - fresh_s * 1e3)
+        t0 = min(t0, last - GAP_MARGIN_S)
+    return (run.wall_ns(t0), run.wall_ns(t1)), max(0.0, longest - fresh_s * 1e3)
 
 
 def check_states(v, run, allowed, t_from=-math.inf, t_to=math.inf, name="relay states", fresh_s=FRESH_TIMEOUT_S):
