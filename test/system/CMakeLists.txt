@@ -5,9 +5,8 @@ edgefly_timed_test(NAME system.netns_loop COMMAND bash ${PROJECT_SOURCE_DIR}/tes
 
 # 20 s of the realistic profile over its emulated WiFi: bounded tracking (from the tolerance sweep) and
 # a complete timing chain.
-add_test(NAME system.realistic_wifi COMMAND bash ${PROJECT_SOURCE_DIR}/test/system/realistic_wifi.sh)
-set_tests_properties(system.realistic_wifi PROPERTIES LABELS system TIMEOUT 200 RUN_SERIAL TRUE
-  ENVIRONMENT "EDGEFLY_BIN=${PROJECT_BINARY_DIR}/bin")
+edgefly_timed_test(NAME system.realistic_wifi COMMAND bash ${PROJECT_SOURCE_DIR}/test/system/realistic_wifi.sh
+  LABELS system TIMEOUT 200 ENVIRONMENT "EDGEFLY_BIN=${PROJECT_BINARY_DIR}/bin")
 
 add_test(NAME system.helm.lint   COMMAND bash ${PROJECT_SOURCE_DIR}/test/system/helm/lint.sh)
 add_test(NAME system.helm.schema COMMAND bash ${PROJECT_SOURCE_DIR}/test/system/helm/schema.sh)
