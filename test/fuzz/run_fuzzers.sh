@@ -1,58 +1,67 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets in their own clang configure (build-fuzz/: clang++,
-# -fsanitize=address,fuzzer-no-link on every library, -fsanitize=fuzzer,address on the targets) and
-# runs each for a bounded time from the seed corpus in test/fuzz/corpus/. Fails on any crash, leak,
-# sanitizer report or timeout; the reproducer is left in build-fuzz/fuzz/artifacts-<target>/ (keep
-# it in test/fuzz/regressions/<target>/ once fixed: those inputs are replayed first on every run).
-#   FUZZ_SECONDS=20 (per target)  FUZZ_BUILD=<root>/build-fuzz  FUZZ_JOBS=2  FUZZ_TARGETS="a b c"
+# The deterministic fuzz run of CI (ctest -L fuzz in build-san/, from scripts/run-sanitizers --fuzz):
+# each target starts from the committed seeds (corpus/<target>/) and the regression inputs
+# (regressions/<target>/), in sorted order, with a fixed -seed and a fixed number of -runs. Same
+# binary, same inputs: same executions, so a red run means the code changed, never a lucky mutation.
+# Nothing is written into the source tree: new corpus units go to a temporary folder, removed at the
+# end; a crasher is written to <build>/fuzz/artifacts-<target>/ and named.
+#   run_fuzzers.sh [--build DIR] [--seed N] [--runs N] TARGET...    (TARGET: config_loader, ...)
+# Open-ended fuzzing with a growing corpus, for long runs by hand: fuzz_long.sh.
 set -euo pipefail
-root=$(cd "$(dirname "$0")/../.." && pwd)
-build="${FUZZ_BUILD:-$root/build-fuzz}"
-secs="${FUZZ_SECONDS:-20}"
-jobs="${FUZZ_JOBS:-2}"
-targets="${FUZZ_TARGETS:-config_loader urdf_loader relay_commands}"
-command -v clang++ >/dev/null || { echo "run_fuzzers: clang++ not found (apt-get install clang)"; exit 2; }
-
-if [ ! -f "$build/build.ninja" ]; then
-  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DEDGEFLY_BUILD_FUZZERS=ON -DEDGEFLY_BUILD_BENCHMARKS=OFF -DEDGEFLY_BUILD_TESTS=ON \
-    -DCMAKE_CXX_FLAGS="-fsanitize=address,fuzzer-no-link -fno-omit-frame-pointer" >"$build.configure.log" 2>&1 \
-    || { tail -30 "$build.configure.log"; echo "run_fuzzers: configure failed (log: $build.configure.log)"; exit 1; }
-fi
-names=()
-for t in $targets; do names+=("edgefly_fuzz_$t"); done
-known=$(cmake --build "$build" --target help)   # not piped into grep -q: pipefail + SIGPIPE
-if ! grep -q "edgefly_fuzz_" <<<"$known"; then
-  echo "run_fuzzers: no fuzz targets in $build: test/fuzz is not added to the build yet"
-  echo "  (test/CMakeLists.txt: add 'fuzz' to the foreach(dir IN ITEMS unit integration system) list)"
-  exit 1
-fi
-cmake --build "$build" --target "${names[@]}" -j "$jobs"
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../.." && pwd)
+build="$root/build-san" seed=18 runs=10000 targets=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --build) build="$2"; shift 2 ;;
+    --seed) seed="$2"; shift 2 ;;
+    --runs) runs="$2"; shift 2 ;;
+    -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
+    -*) echo "run_fuzzers: unknown option '$1'" >&2; exit 2 ;;
+    *) targets+=("$1"); shift ;;
+  esac
+done
+[ ${#targets[@]} -gt 0 ] || { echo "run_fuzzers: name at least one target (config_loader urdf_loader relay_commands)" >&2; exit 2; }
 
 status=0
-printf '\n%-16s %10s %10s %8s %s\n' target seconds execs corpus result
-for t in $targets; do
+printf '%-16s %6s %8s %9s %6s %6s %6s  %s\n' target seed runs seconds cov ft corpus result
+for t in "${targets[@]}"; do
   exe="$build/fuzz/edgefly_fuzz_$t"
-  work="$build/fuzz/corpus-$t"        # grows across runs; the seeds in the source tree stay untouched
+  [ -x "$exe" ] || { echo "run_fuzzers: $exe not built (scripts/run-sanitizers --fuzz builds it)" >&2; exit 2; }
+  seeds=()
+  while IFS= read -r -d '' f; do seeds+=("$f"); done < <(find "$here/corpus/$t" "$here/regressions/$t" -type f -print0 2>/dev/null | LC_ALL=C sort -z)
+  [ ${#seeds[@]} -gt 0 ] || { echo "run_fuzzers: no seed inputs in $here/corpus/$t" >&2; exit 2; }
+  work=$(mktemp -d "${TMPDIR:-/tmp}/edgefly-fuzz-$t.XXXXXX")
   art="$build/fuzz/artifacts-$t/"
-  mkdir -p "$work" "$art"
+  mkdir -p "$art"
   log="$build/fuzz/$t.log"
-  set +e
-  # Inputs that once crashed (test/fuzz/regressions/<target>/) are replayed first, every run.
-  reg=("$root/test/fuzz/regressions/$t"/*)
-  if [ -e "${reg[0]}" ] && ! "$exe" -timeout=10 -artifact_prefix="$art" "${reg[@]}" >"$log.regressions" 2>&1; then
-    printf '%-16s %10s %10s %8s %s\n' "$t" - - - "FAIL: a regression input crashes again (see $log.regressions)"
-    grep -m3 -E "what\(\)|ERROR|SUMMARY" "$log.regressions" | sed 's/^/    /'
-    status=1
-  fi
-  "$exe" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$art" \
-    "$work" "$root/test/fuzz/corpus/$t" >"$log" 2>&1
-  rc=$?
-  set -e
+  # -seed_inputs (not a corpus folder): libFuzzer reads a folder in readdir order, which differs
+  # between file systems and machines; the list keeps the order. -timeout is per input and generous
+  # (a loaded machine must not turn a slow input into a finding); a real hang is far over it.
+  list=$(IFS=,; echo "${seeds[*]}")
+  t0=$(date +%s%N)
+  rc=0
+  "$exe" -seed="$seed" -runs="$runs" -timeout=30 -rss_limit_mb=2048 -print_final_stats=1 \
+    -artifact_prefix="$art" -seed_inputs="$list" "$work" >"$log" 2>&1 || rc=$?
+  ms=$(( ($(date +%s%N) - t0) / 1000000 ))
+  secs="$((ms / 1000)).$(( ms % 1000 / 100 ))"
+  last=$(grep -E '^#[0-9]+.*(DONE|cov:)' "$log" | tail -1 || true)
+  cov=$(sed -n 's/.*cov: \([0-9]*\).*/\1/p' <<<"$last")
+  ft=$(sed -n 's/.*ft: \([0-9]*\).*/\1/p' <<<"$last")
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
-  size=$(ls "$work" | wc -l)
-  if [ $rc -eq 0 ]; then result=ok; else result="FAIL (exit $rc, see $log)"; status=1; fi
-  printf '%-16s %10s %10s %8s %s\n' "$t" "$secs" "${execs:-?}" "$size" "$result"
-  if [ $rc -ne 0 ]; then grep -m5 -E "ERROR|SUMMARY|deadly|Test unit written" "$log" | sed 's/^/    /'; fi
+  size=$(find "$work" -type f | wc -l)
+  rm -rf "$work"
+  if [ $rc -eq 0 ] && [ "${execs:-0}" -ge "$runs" ]; then
+    result=ok
+  elif [ $rc -eq 0 ]; then
+    result="FAIL: ${execs:-no} executions of $runs (see $log)"; status=1
+  else
+    result="FAIL (exit $rc; log $log)"; status=1
+  fi
+  printf '%-16s %6s %8s %9s %6s %6s %6s  %s\n' "$t" "$seed" "${execs:-?}" "$secs" "${cov:-?}" "${ft:-?}" "$size" "$result"
+  if [ $rc -ne 0 ]; then
+    grep -m8 -E "ERROR|SUMMARY|deadly|==[0-9]+==|Test unit written|what\(\)" "$log" | sed 's/^/    /' || true
+    echo "    reproduce: $exe <the file named above>; keep it in test/fuzz/regressions/$t/ once fixed"
+  fi
 done
 exit $status
