@@ -13,8 +13,11 @@ if(EDGEFLY_BUILD_FUZZERS)
     message(FATAL_ERROR "EDGEFLY_BUILD_FUZZERS needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++ "
                         "(scripts/run-sanitizers does)")
   endif()
-  # Runs per target of the deterministic run, chosen for about a minute for all three together on a
-  # quiet 2-core machine (docs/sanitizers.md has the measured times); the seed is arbitrary but fixed.
+  # Runs per target of the deterministic run, for about a minute for all three together on a quiet
+  # 2-core machine. Measured on the shared VM under load from other builds (2026-12-18): 41 s, 42 s and
+  # 37 s (config_loader 6000 runs at 60-150 exec/s, urdf_loader 60000, relay_commands 120000); every
+  # regression input under 1.1 s. The seed is arbitrary but fixed; run_fuzzers.sh also turns address
+  # randomisation off, without which the same seed did not give the same run.
   set(EDGEFLY_FUZZ_SEED 18 CACHE STRING "libFuzzer -seed of the deterministic fuzz run")
   set(runs_config_loader 6000)
   set(runs_urdf_loader 60000)

@@ -23,6 +23,17 @@ while [ $# -gt 0 ]; do
 done
 [ ${#targets[@]} -gt 0 ] || { echo "run_fuzzers: name at least one target (config_loader urdf_loader relay_commands)" >&2; exit 2; }
 
+# Fixed -seed alone is not enough: addresses reach libFuzzer's feedback (comparison tracing of pointers,
+# containers ordered or hashed by address), so with address randomisation two runs of the same seed
+# took different mutations (relay_commands, 5000 runs: cov 512 vs 367). setarch -R turns randomisation
+# off for this process only (a personality flag, no root); then three runs gave the same cov, ft and corpus.
+norand=()
+if setarch "$(uname -m)" -R true 2>/dev/null; then
+  norand=(setarch "$(uname -m)" -R)
+else
+  echo "run_fuzzers: WARNING: setarch -R is refused here: with address randomisation the runs are not repeatable" >&2
+fi
+
 status=0
 printf '%-16s %6s %8s %9s %6s %6s %6s  %s\n' target seed runs seconds cov ft corpus result
 for t in "${targets[@]}"; do
@@ -41,7 +52,7 @@ for t in "${targets[@]}"; do
   list=$(IFS=,; echo "${seeds[*]}")
   t0=$(date +%s%N)
   rc=0
-  "$exe" -seed="$seed" -runs="$runs" -timeout=30 -rss_limit_mb=2048 -print_final_stats=1 \
+  "${norand[@]}" "$exe" -seed="$seed" -runs="$runs" -timeout=30 -rss_limit_mb=2048 -print_final_stats=1 \
     -artifact_prefix="$art" -seed_inputs="$list" "$work" >"$log" 2>&1 || rc=$?
   ms=$(( ($(date +%s%N) - t0) / 1000000 ))
   secs="$((ms / 1000)).$(( ms % 1000 / 100 ))"
