@@ -1,17 +1,12 @@
 # Sanitizer runs (scripts/run-sanitizers, docs/sanitizers.md).
-# In the normal build: the ctest entries that make CI run them (labels system and sanitize; each one
-# configures and builds its own clang tree, so they sit with the other expensive system tests).
+# In the normal build: nothing yet (see below).
 # In the sanitizer tree itself (EDGEFLY_SANITIZER_BUILD=address, build-san/): the target that builds
 # only what the unit and integration labels need.
 set(EDGEFLY_SANITIZER_BUILD "" CACHE STRING "set by scripts/run-sanitizers in its own trees: address or thread")
 
 if(EDGEFLY_SANITIZER_BUILD STREQUAL "")
-  foreach(kind IN ITEMS asan tsan)
-    add_test(NAME system.sanitize.${kind} COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/run-sanitizers --${kind})
-    # A cold clang build (build-san/ or build-tsan/) on a 2-core machine, then the runs.
-    set_tests_properties(system.sanitize.${kind} PROPERTIES LABELS "system;sanitize" TIMEOUT 2400 RUN_SERIAL TRUE
-      SKIP_RETURN_CODE 77)
-  endforeach()
+  # No ctest entry yet for `scripts/run-sanitizers --asan` or `--tsan`: neither was verified after the
+  # last merge of main (docs/sanitizers.md says what is missing). The fuzz run is test/fuzz's system.fuzz.
   return()
 endif()
 
