@@ -2,7 +2,7 @@
 # The deterministic fuzz run of CI (ctest -L fuzz in build-san/, from scripts/run-sanitizers --fuzz):
 # each target starts from the committed seeds (corpus/<target>/) and the regression inputs
 # (regressions/<target>/), in sorted order, with a fixed -seed and a fixed number of -runs. Same
-# binary, same inputs: same executions, so a red run means the code changed, never a lucky mutation.
+# binary, same inputs: the same executions, up to a late drift in long runs (docs/sanitizers.md).
 # Nothing is written into the source tree: new corpus units go to a temporary folder, removed at the
 # end; a crasher is written to <build>/fuzz/artifacts-<target>/ and named.
 #   run_fuzzers.sh [--build DIR] [--seed N] [--runs N] TARGET...    (TARGET: config_loader, ...)
@@ -26,7 +26,9 @@ done
 # Fixed -seed alone is not enough: addresses reach libFuzzer's feedback (comparison tracing of pointers,
 # containers ordered or hashed by address), so with address randomisation two runs of the same seed
 # took different mutations (relay_commands, 5000 runs: cov 512 vs 367). setarch -R turns randomisation
-# off for this process only (a personality flag, no root); then three runs gave the same cov, ft and corpus.
+# off for this process only (a personality flag, no root); then 5000-run runs repeat exactly. Longer runs
+# still drift apart late (relay_commands, 60 000 runs: from about execution 11 500 on), source not yet
+# found: docs/sanitizers.md.
 norand=()
 if setarch "$(uname -m)" -R true 2>/dev/null; then
   norand=(setarch "$(uname -m)" -R)
