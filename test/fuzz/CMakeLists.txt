@@ -6,7 +6,7 @@
 # scripts/run-sanitizers, where everything carries -fsanitize=address,undefined. There,
 # ctest -L fuzz runs every input of regressions/<target>/ once (fuzz.regression.<target>.<file>) and
 # each target from a fixed seed for a fixed number of runs (fuzz.<target>, run_fuzzers.sh): the same
-# inputs every time (up to a late drift in long runs, docs/sanitizers.md). Open-ended fuzzing: fuzz_long.sh.
+# inputs every time (docs/sanitizers.md says how), so a red run means a code change. Open-ended: fuzz_long.sh.
 # The normal build registers system.fuzz, which runs `scripts/run-sanitizers --fuzz`.
 if(EDGEFLY_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -16,8 +16,8 @@ if(EDGEFLY_BUILD_FUZZERS)
   # Runs per target of the deterministic run, for about a minute for all three together on a quiet
   # 2-core machine. Measured on the shared VM under load from other builds (2026-12-18): 41 s, 42 s and
   # 37 s (config_loader 6000 runs at 60-150 exec/s, urdf_loader 60000, relay_commands 120000), 42 s of
-  # CPU in all; every regression input under 1.1 s. The seed is arbitrary but fixed; run_fuzzers.sh also turns address
-  # randomisation off, without which the same seed did not give the same run.
+  # CPU in all; every regression input under 1.1 s. The seed is arbitrary but fixed; run_fuzzers.sh
+  # also removes the other sources of drift (address randomisation, -reload, argv and environment size).
   set(EDGEFLY_FUZZ_SEED 18 CACHE STRING "libFuzzer -seed of the deterministic fuzz run")
   set(runs_config_loader 6000)
   set(runs_urdf_loader 60000)

@@ -2,7 +2,7 @@
 # The deterministic fuzz run of CI (ctest -L fuzz in build-san/, from scripts/run-sanitizers --fuzz):
 # each target starts from the committed seeds (corpus/<target>/) and the regression inputs
 # (regressions/<target>/), in sorted order, with a fixed -seed and a fixed number of -runs. Same
-# binary, same inputs: the same executions, up to a late drift in long runs (docs/sanitizers.md).
+# binary, same inputs: the same executions, so a red run means the code changed, not a lucky mutation.
 # Nothing is written into the source tree: new corpus units go to a temporary folder, removed at the
 # end; a crasher is written to <build>/fuzz/artifacts-<target>/ and named.
 #   run_fuzzers.sh [--build DIR] [--seed N] [--runs N] TARGET...    (TARGET: config_loader, ...)
@@ -21,14 +21,16 @@ while [ $# -gt 0 ]; do
     *) targets+=("$1"); shift ;;
   esac
 done
+build=$(cd "$build" && pwd)   # absolute: the fuzzer runs from a temporary folder
 [ ${#targets[@]} -gt 0 ] || { echo "run_fuzzers: name at least one target (config_loader urdf_loader relay_commands)" >&2; exit 2; }
 
 # Fixed -seed alone is not enough: addresses reach libFuzzer's feedback (comparison tracing of pointers,
 # containers ordered or hashed by address), so with address randomisation two runs of the same seed
 # took different mutations (relay_commands, 5000 runs: cov 512 vs 367). setarch -R turns randomisation
-# off for this process only (a personality flag, no root); then 5000-run runs repeat exactly. Longer runs
-# still drift apart late (relay_commands, 60 000 runs: from about execution 11 500 on), source not yet
-# found: docs/sanitizers.md.
+# off for this process only (a personality flag, no root). -reload=0: libFuzzer re-reads its corpus folder
+# every second by default, a clock-driven step that shifted one execution (relay_commands, at about
+# execution 11 500) and from there the whole run. With these and the fixed names and environment below,
+# two 30 000-run runs from different folders and environments logged identically.
 norand=()
 if setarch "$(uname -m)" -R true 2>/dev/null; then
   norand=(setarch "$(uname -m)" -R)
@@ -46,23 +48,37 @@ for t in "${targets[@]}"; do
   [ ${#seeds[@]} -gt 0 ] || { echo "run_fuzzers: no seed inputs in $here/corpus/$t" >&2; exit 2; }
   work=$(mktemp -d "${TMPDIR:-/tmp}/edgefly-fuzz-$t.XXXXXX")
   art="$build/fuzz/artifacts-$t/"
-  mkdir -p "$art"
+  mkdir -p "$art" "$work/seeds" "$work/corpus" "$work/artifacts"
   log="$build/fuzz/$t.log"
   # -seed_inputs (not a corpus folder): libFuzzer reads a folder in readdir order, which differs
-  # between file systems and machines; the list keeps the order. -timeout is per input and generous
-  # (a loaded machine must not turn a slow input into a finding); a real hang is far over it.
-  list=$(IFS=,; echo "${seeds[*]}")
+  # between file systems and machines; the list keeps the order. The fuzzer runs in $work with short
+  # fixed names (./fuzz, seeds/0000, ...) and a fixed, minimal environment: even without address
+  # randomisation the stack's addresses move with the size of argv and the environment, and stack
+  # addresses reach libFuzzer's comparison dictionary (relay_commands: the same seed from ctest and
+  # from a shell diverged at execution 1559 on a dictionary word that differed in one address byte).
+  # -timeout is per input and generous (a loaded machine must not turn a slow input into a finding).
+  list="" n=0
+  for f in "${seeds[@]}"; do
+    name=$(printf 'seeds/%04d' "$n"); cp "$f" "$work/$name"; list+="${list:+,}$name"; n=$((n + 1))
+  done
+  ln -s "$exe" "$work/fuzz"
+  cp "$here/../sanitize/lsan.supp" "$work/lsan.supp"
+  fixed_env=(ASAN_OPTIONS=halt_on_error=1:detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+             LSAN_OPTIONS=suppressions=lsan.supp:print_suppressions=0)
+  [ -x /usr/lib/llvm-14/bin/llvm-symbolizer ] && fixed_env+=(ASAN_SYMBOLIZER_PATH=/usr/lib/llvm-14/bin/llvm-symbolizer)
   t0=$(date +%s%N)
   rc=0
-  "${norand[@]}" "$exe" -seed="$seed" -runs="$runs" -timeout=30 -rss_limit_mb=2048 -print_final_stats=1 \
-    -artifact_prefix="$art" -seed_inputs="$list" "$work" >"$log" 2>&1 || rc=$?
+  (cd "$work" && exec env -i "${fixed_env[@]}" "${norand[@]}" ./fuzz -seed="$seed" -runs="$runs" -timeout=30 \
+    -rss_limit_mb=2048 -reload=0 -print_final_stats=1 -artifact_prefix=artifacts/ -seed_inputs="$list" corpus) \
+    >"$log" 2>&1 || rc=$?
+  for f in "$work"/artifacts/*; do [ -f "$f" ] && cp "$f" "$art" && echo "run_fuzzers: $t: crasher kept as $art$(basename "$f")"; done
   ms=$(( ($(date +%s%N) - t0) / 1000000 ))
   secs="$((ms / 1000)).$(( ms % 1000 / 100 ))"
   last=$(grep -E '^#[0-9]+.*(DONE|cov:)' "$log" | tail -1 || true)
   cov=$(sed -n 's/.*cov: \([0-9]*\).*/\1/p' <<<"$last")
   ft=$(sed -n 's/.*ft: \([0-9]*\).*/\1/p' <<<"$last")
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
-  size=$(find "$work" -type f | wc -l)
+  size=$(find "$work/corpus" -type f | wc -l)
   rm -rf "$work"
   if [ $rc -eq 0 ] && [ "${execs:-0}" -ge "$runs" ]; then
     result=ok
