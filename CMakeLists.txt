@@ -34,6 +34,11 @@ pkg_check_modules(httplib REQUIRED IMPORTED_TARGET cpp-httplib)
 pkg_check_modules(tinyxml REQUIRED IMPORTED_TARGET tinyxml)
 find_package(Threads REQUIRED)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
+# MCAP recordings: zstd chunks, CRC-32 from zlib. The Foxglove bridge: websocketpp on standalone asio.
+find_package(ZLIB REQUIRED)
+pkg_check_modules(zstd REQUIRED IMPORTED_TARGET GLOBAL libzstd)
+find_package(websocketpp REQUIRED)
+find_path(ASIO_INCLUDE_DIR asio.hpp REQUIRED)
 
 # ---- warnings, through one INTERFACE target --------------------------------------------------
 add_library(edgefly_warnings INTERFACE)

@@ -17,13 +17,44 @@ add_library(edgefly::host_id ALIAS edgefly_host_id)
 target_include_directories(edgefly_host_id PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(edgefly_host_id PRIVATE edgefly_warnings)
 
+# edgefly_idl_msg + edgefly-idl2msg: IDL -> ROS 2 .msg, run at build time over idl/ (the schemas
+# of MCAP recordings and the Foxglove bridge; the IDL stays the one source of truth).
+add_library(edgefly_idl_msg STATIC src/idl_msg.cpp)
+add_library(edgefly::idl_msg ALIAS edgefly_idl_msg)
+target_include_directories(edgefly_idl_msg PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(edgefly_idl_msg PRIVATE edgefly_warnings)
+add_executable(edgefly-idl2msg tools/idl2msg_main.cpp)
+target_link_libraries(edgefly-idl2msg PRIVATE edgefly::idl_msg edgefly_warnings)
+file(GLOB_RECURSE edgefly_idl_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/idl/*.idl)
+set(ros2_gen ${CMAKE_CURRENT_BINARY_DIR}/gen)
+add_custom_command(
+  OUTPUT ${ros2_gen}/ros2_schemas.cpp
+  COMMAND edgefly-idl2msg --cpp ${ros2_gen}/ros2_schemas.cpp --msg-dir ${ros2_gen}/msg ${edgefly_idl_files}
+  DEPENDS edgefly-idl2msg ${edgefly_idl_files}
+  COMMENT "edgefly-idl2msg: ROS 2 .msg schemas from idl/"
+  VERBATIM)
+# edgefly_ros2: ROS 2 type/topic names and the generated schemas (no DDS).
+add_library(edgefly_ros2 STATIC src/ros2_schema.cpp ${ros2_gen}/ros2_schemas.cpp)
+add_library(edgefly::ros2 ALIAS edgefly_ros2)
+target_include_directories(edgefly_ros2 PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(edgefly_ros2 PRIVATE edgefly_warnings)
+# The generated .msg files, for building a ROS 2 package of edgefly's own types (docs/foxglove.md).
+install(DIRECTORY ${ros2_gen}/msg/ DESTINATION ${CMAKE_INSTALL_DATADIR}/edgefly/msg)
+
+# edgefly_mcap: the MCAP file writer (zstd chunks, indexes, summary; no DDS).
+add_library(edgefly_mcap STATIC src/mcap_writer.cpp)
+add_library(edgefly::mcap ALIAS edgefly_mcap)
+target_include_directories(edgefly_mcap PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(edgefly_mcap PUBLIC Threads::Threads PRIVATE PkgConfig::zstd ZLIB::ZLIB edgefly_warnings)
+
 # edgefly_common: DDS plumbing, clocks, metrics/HTTP, the app frame and message conversion.
-add_library(edgefly_common STATIC src/dds.cpp src/clock.cpp src/metrics.cpp src/app.cpp src/convert.cpp src/security.cpp)
+add_library(edgefly_common STATIC src/dds.cpp src/clock.cpp src/metrics.cpp src/app.cpp src/convert.cpp src/security.cpp
+  src/vehicle_topics.cpp)
 add_library(edgefly::common ALIAS edgefly_common)
 target_include_directories(edgefly_common PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_compile_definitions(edgefly_common PRIVATE EDGEFLY_VERSION="${PROJECT_VERSION}")
 target_link_libraries(edgefly_common
-  PUBLIC edgefly::types edgefly::params edgefly::host_id edgefly::msgs fastrtps fastcdr CLI11::CLI11 spdlog::spdlog Threads::Threads
+  PUBLIC edgefly::types edgefly::params edgefly::host_id edgefly::ros2 edgefly::msgs fastrtps fastcdr CLI11::CLI11 spdlog::spdlog Threads::Threads
   PRIVATE PkgConfig::httplib edgefly_warnings)
 # security.cpp: start-up checks of the DDS Security material (OpenSSL C API, signed XML via tinyxml2).
 find_package(OpenSSL REQUIRED)

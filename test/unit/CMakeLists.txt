@@ -1,5 +1,5 @@
 # Unit tests of the core libraries: pure math, no DDS, no processes.
-foreach(component IN ITEMS common state_publisher reference_generator command_relay mpc recorder tools)
+foreach(component IN ITEMS common state_publisher reference_generator command_relay mpc recorder tools foxglove_bridge)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt
      AND (component STREQUAL "common" OR component IN_LIST EDGEFLY_COMPONENTS))
     add_subdirectory(${component})

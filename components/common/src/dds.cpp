@@ -11,6 +11,7 @@
 #include <fastrtps/utils/IPLocator.h>
 
 #include <algorithm>
+#include <cstring>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
@@ -258,6 +259,114 @@ fdds::DataReaderQos reader_qos(const Qos& q) {
   fdds::DataReaderQos out = fdds::DATAREADER_QOS_DEFAULT;
   common_qos(q, out);
   return out;
+}
+
+SampleMeta sample_meta(const fdds::SampleInfo& info) {
+  SampleMeta meta;
+  meta.source_stamp_ns = static_cast<std::int64_t>(info.source_timestamp.seconds()) * 1000000000LL +
+                         static_cast<std::int64_t>(info.source_timestamp.nanosec());
+  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a over the writer's 16-byte GUID
+  for (std::size_t i = 0; i < 16; ++i) h = (h ^ info.publication_handle.value[i]) * 1099511628211ULL;
+  meta.writer_id = h;
+  meta.writer_sequence = static_cast<std::uint64_t>(info.sample_identity.sequence_number().to64long());
+  return meta;
+}
+
+// ---- raw (undecoded) samples ------------------------------------------------------------------
+
+void SerializedSample::assign(const std::uint8_t* data, std::size_t size) {
+  payload_.reserve(static_cast<std::uint32_t>(size));
+  if (size > 0) std::memcpy(payload_.data, data, size);
+  payload_.length = static_cast<std::uint32_t>(size);
+  // The CDR encapsulation kind is the first two bytes, big-endian (0x0001 = CDR little-endian).
+  payload_.encapsulation = size >= 2 && data[1] == 0x01 ? CDR_LE : CDR_BE;
+}
+
+RawType::RawType(const RawTypeInfo& info) {
+  setName(info.name.c_str());
+  m_typeSize = info.max_size;
+  m_isGetKeyDefined = false;  // edgefly's messages are keyless
+}
+
+bool RawType::serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) {
+  const auto& kept = static_cast<SerializedSample*>(data)->payload_;
+  return payload->copy(&kept, true);  // the writer's payload holds m_typeSize; bigger is refused, as a typed writer does
+}
+
+bool RawType::deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) {
+  // Keep the bytes (encapsulation header included). Grows the kept buffer for a larger sample once.
+  return static_cast<SerializedSample*>(data)->payload_.copy(payload, false);
+}
+
+std::function<std::uint32_t()> RawType::getSerializedSizeProvider(void* data) {
+  return [data] { return static_cast<SerializedSample*>(data)->payload_.length; };
+}
+
+void* RawType::createData() { return new SerializedSample(); }
+void RawType::deleteData(void* data) { delete static_cast<SerializedSample*>(data); }
+bool RawType::getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) { return false; }
+
+void Participant::check_decoded(const std::string& type_name) const {
+  if (dynamic_cast<RawType*>(participant_->find_type(type_name).get()) != nullptr)
+    throw std::logic_error("DDS: participant '" + name_ + "' reads " + type_name +
+                           " raw (RawReader); it cannot also read or write it decoded");
+}
+
+fdds::Topic* Participant::raw_topic(const std::string& name, const RawTypeInfo& type) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  fdds::TypeSupport existing = participant_->find_type(type.name);
+  if (!existing.empty() && dynamic_cast<RawType*>(existing.get()) == nullptr)
+    throw std::logic_error("DDS: participant '" + name_ + "' reads or writes " + type.name +
+                           " decoded; it cannot also read it raw (RawReader)");
+  if (auto it = topics_.find(name); it != topics_.end()) {
+    if (it->second->get_type_name() != type.name)
+      throw std::logic_error("DDS: topic " + name + " is of type " + it->second->get_type_name() + ", not " + type.name);
+    return it->second;
+  }
+  if (existing.empty()) {
+    fdds::TypeSupport raw(new RawType(type));
+    if (raw.register_type(participant_) != ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error("DDS: cannot register raw type " + type.name);
+  }
+  auto* t = participant_->create_topic(name, type.name, fdds::TOPIC_QOS_DEFAULT);
+  if (!t) throw std::runtime_error("DDS: cannot create topic " + name + " of type " + type.name);
+  topics_[name] = t;
+  return t;
+}
+
+RawReader::RawReader(Participant& participant, const std::string& topic, const RawTypeInfo& type, const Qos& qos,
+                     Callback on_data, ReaderEvents events)
+    : topic_(topic), type_(type), on_data_(std::move(on_data)), events_(std::move(events)), participant_(&participant) {
+  reader_ = participant.subscriber()->create_datareader(participant.raw_topic(topic, type), reader_qos(qos), this);
+  if (!reader_)
+    throw std::runtime_error("DDS: cannot create a reader on " + topic +
+                             " (with security on: do the permissions of this role allow subscribing to it?)");
+}
+
+RawReader::~RawReader() {
+  if (reader_) {
+    reader_->set_listener(nullptr);
+    participant_->subscriber()->delete_datareader(reader_);
+  }
+}
+
+void RawReader::on_data_available(fdds::DataReader* reader) {
+  fdds::SampleInfo info;
+  while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;
+    const SampleMeta meta = sample_meta(info);
+    received_.fetch_add(1);
+    if (on_data_) on_data_(sample_, meta);
+  }
+}
+
+void RawReader::on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) {
+  match_.update(s.current_count);
+  if (events_.on_matched) events_.on_matched(s.current_count, s.current_count - s.current_count_change);
+}
+
+void RawReader::on_requested_deadline_missed(fdds::DataReader*, const fdds::RequestedDeadlineMissedStatus&) {
+  if (events_.on_deadline_missed) events_.on_deadline_missed();
 }
 
 void MatchTracker::update(int current_count) {

@@ -1,3 +1,19 @@
 add_executable(common_params_test test_params.cpp)
 target_link_libraries(common_params_test PRIVATE edgefly::params GTest::gtest_main edgefly_warnings)
 gtest_discover_tests(common_params_test PROPERTIES LABELS unit)
+
+# ROS 2 schemas generated from idl/ (the generator, and the table the build embeds).
+add_executable(common_ros2_schema_test test_idl_msg.cpp)
+target_link_libraries(common_ros2_schema_test PRIVATE edgefly::idl_msg edgefly::ros2 GTest::gtest_main edgefly_warnings)
+gtest_discover_tests(common_ros2_schema_test PROPERTIES LABELS unit)
+
+# The MCAP writer against a reader written from the specification (test-only, zstd + zlib).
+add_executable(common_mcap_writer_test test_mcap_writer.cpp)
+target_link_libraries(common_mcap_writer_test PRIVATE edgefly::mcap PkgConfig::zstd ZLIB::ZLIB GTest::gtest_main edgefly_warnings)
+gtest_discover_tests(common_mcap_writer_test PROPERTIES LABELS unit)
+
+# Raw (undecoded) samples and the vehicle topic table: the bytes a raw reader keeps decode to what
+# was sent (no participant is created; no DDS traffic).
+add_executable(common_raw_sample_test test_raw_sample.cpp)
+target_link_libraries(common_raw_sample_test PRIVATE edgefly::common GTest::gtest_main edgefly_warnings)
+gtest_discover_tests(common_raw_sample_test PROPERTIES LABELS unit)

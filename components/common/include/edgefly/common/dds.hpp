@@ -15,6 +15,7 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/common/SerializedPayload.h>
 
 #include <atomic>
 #include <chrono>
@@ -46,6 +47,56 @@ struct ParticipantOptions {
 /// Topic name for a vehicle namespace, ROS 2 style: topic("uav1", "odometry") == "rt/uav1/odometry".
 std::string topic_name(const std::string& ns, const std::string& name);
 
+/// A sample's serialized bytes exactly as they came off the wire: the 4-byte CDR encapsulation
+/// header, then the CDR body (what rosbag2 stores in a bag and Foxglove decodes). The RawReader that
+/// owns it reuses it for every sample, so it grows once to the largest sample and then no longer
+/// allocates; the bytes are valid during the reader's callback only.
+class SerializedSample {
+ public:
+  SerializedSample() = default;
+  SerializedSample(const SerializedSample&) = delete;  // owns its buffer
+  SerializedSample& operator=(const SerializedSample&) = delete;
+
+  const std::uint8_t* data() const { return payload_.data; }
+  std::size_t size() const { return payload_.length; }
+  /// Replaces the bytes (e.g. a sample read back from a file, or a test's).
+  void assign(const std::uint8_t* data, std::size_t size);
+
+ private:
+  friend class RawType;
+  template <class Msg, class PubSubType>
+  friend class Decoder;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload_;
+};
+
+/// What a raw reader needs of a generated type: its registered DDS name and its maximum serialized
+/// size (the reader's payload pool starts at that size, as it does for the typed reader).
+struct RawTypeInfo {
+  std::string name;            // e.g. "nav_msgs::msg::dds_::Odometry_"
+  std::uint32_t max_size = 0;  // the generated PubSubType's m_typeSize (encapsulation included)
+
+  template <class PubSubType>
+  static RawTypeInfo of() {
+    PubSubType t;
+    return {t.getName(), t.m_typeSize};
+  }
+};
+
+/// A TopicDataType that keeps a sample's serialized payload instead of decoding it. It is registered
+/// under the generated type's name, so it matches the typed writers of every other process (DDS
+/// matches keyless types by name; no TypeObject is generated here). A participant reads a type
+/// either raw or decoded, not both: the name is registered once per participant (checked).
+class RawType : public eprosima::fastdds::dds::TopicDataType {
+ public:
+  explicit RawType(const RawTypeInfo& info);
+  bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override;
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override;
+  std::function<std::uint32_t()> getSerializedSizeProvider(void* data) override;
+  void* createData() override;
+  void deleteData(void* data) override;
+  bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle, bool force_md5) override;
+};
+
 class Participant {
  public:
   Participant(const ParticipantOptions& options, const std::string& name);
@@ -61,9 +112,13 @@ class Participant {
   template <class PubSubType>
   eprosima::fastdds::dds::Topic* topic(const std::string& name) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (auto it = topics_.find(name); it != topics_.end()) return it->second;
+    if (auto it = topics_.find(name); it != topics_.end()) {
+      check_decoded(it->second->get_type_name());
+      return it->second;
+    }
     eprosima::fastdds::dds::TypeSupport type(new PubSubType());
     const std::string type_name = type.get_type_name();
+    if (!participant_->find_type(type_name).empty()) check_decoded(type_name);
     if (!participant_->find_type(type_name).empty() || type.register_type(participant_) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       auto* t = participant_->create_topic(name, type_name, eprosima::fastdds::dds::TOPIC_QOS_DEFAULT);
       if (!t) throw std::runtime_error("DDS: cannot create topic " + name + " of type " + type_name);
@@ -72,6 +127,10 @@ class Participant {
     }
     throw std::runtime_error("DDS: cannot register type " + type_name);
   }
+
+  /// Registers `type` as a RawType once and returns the topic (created once per name). Throws if the
+  /// participant already reads or writes that type decoded.
+  eprosima::fastdds::dds::Topic* raw_topic(const std::string& name, const RawTypeInfo& type);
 
   const std::string& name() const { return name_; }
   /// "domain 0, discovery simple, transport default: SHM+UDPv4 (UDP on 127.0.0.1), security on (file://...)".
@@ -83,6 +142,9 @@ class Participant {
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  /// Throws if `type_name` is registered as a RawType (a typed reader cannot take from it).
+  void check_decoded(const std::string& type_name) const;
+
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
   std::mutex mutex_;
 };
@@ -185,7 +247,11 @@ struct SampleMeta {
   std::int64_t source_stamp_ns = 0;   // the writer's source timestamp (its clock)
   std::uint64_t writer_id = 0;        // hash of the writer's GUID (tells replicas apart)
   std::int32_t ownership_strength = 0;
+  std::uint64_t writer_sequence = 0;  // the writer's DDS sequence number of the sample (1, 2, ...)
 };
+
+/// The metadata of a taken sample (shared by Reader and RawReader).
+SampleMeta sample_meta(const eprosima::fastdds::dds::SampleInfo& info);
 
 /// Events other than data.
 struct ReaderEvents {
@@ -226,12 +292,7 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
     eprosima::fastdds::dds::SampleInfo info;
     while (reader->take_next_sample(&msg_, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      SampleMeta meta;
-      meta.source_stamp_ns = static_cast<std::int64_t>(info.source_timestamp.seconds()) * 1000000000LL +
-                             static_cast<std::int64_t>(info.source_timestamp.nanosec());
-      std::uint64_t h = 1469598103934665603ULL;  // FNV-1a over the writer's 16-byte GUID
-      for (std::size_t i = 0; i < 16; ++i) h = (h ^ info.publication_handle.value[i]) * 1099511628211ULL;
-      meta.writer_id = h;
+      const SampleMeta meta = sample_meta(info);
       received_.fetch_add(1);
       if (on_data_) on_data_(msg_, meta);
     }
@@ -254,6 +315,68 @@ class Reader : private eprosima::fastdds::dds::DataReaderListener {
   Msg msg_;  // reused: the listener thread takes into it, so no allocation per sample for fixed types
   MatchTracker match_;
   std::atomic<std::uint64_t> received_{0};
+};
+
+/// Calls on_data from the DDS listener thread with every valid sample's serialized bytes, undecoded
+/// (no re-encoding: what a recording stores and a bridge forwards is what the writer sent). QoS,
+/// metadata and events as the typed Reader. Decode the bytes with a Decoder when values are needed.
+class RawReader : private eprosima::fastdds::dds::DataReaderListener {
+ public:
+  using Callback = std::function<void(SerializedSample&, const SampleMeta&)>;
+
+  RawReader(Participant& participant, const std::string& topic, const RawTypeInfo& type, const Qos& qos,
+            Callback on_data, ReaderEvents events = {});
+  ~RawReader() override;
+  RawReader(const RawReader&) = delete;
+  RawReader& operator=(const RawReader&) = delete;
+
+  int matched() const { return match_.matched(); }
+  bool wait_for_matched(int n, std::chrono::milliseconds timeout) const { return match_.wait_for(n, timeout); }
+  std::uint64_t received() const { return received_.load(); }
+  const std::string& topic() const { return topic_; }
+  const RawTypeInfo& type() const { return type_; }
+
+ private:
+  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
+  void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override;
+  void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader*,
+                                    const eprosima::fastdds::dds::RequestedDeadlineMissedStatus&) override;
+
+  std::string topic_;
+  RawTypeInfo type_;
+  Callback on_data_;
+  ReaderEvents events_;
+  Participant* participant_;
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  SerializedSample sample_;  // reused for every sample (see SerializedSample)
+  MatchTracker match_;
+  std::atomic<std::uint64_t> received_{0};
+};
+
+/// Decodes serialized bytes with the generated PubSubType: the same code a typed Reader runs on the
+/// same bytes. One per stream; the decoded message is reused (no allocation per sample for types
+/// whose strings and sequences keep their size).
+template <class Msg, class PubSubType>
+class Decoder {
+ public:
+  /// `expected`: the raw reader's type; a decoder of another type is a programming error (throws).
+  explicit Decoder(const RawTypeInfo& expected) {
+    if (expected.name != type_.getName())
+      throw std::logic_error("dds::Decoder: decodes " + std::string(type_.getName()) + ", but the stream is of type " +
+                             expected.name);
+  }
+  /// The decoded message (valid until the next call), or nullptr if the bytes are not a valid Msg.
+  const Msg* decode(SerializedSample& s) { return type_.deserialize(&s.payload_, &msg_) ? &msg_ : nullptr; }
+  /// The bytes a typed Writer sends for `m` (tests, and the inverse of decode).
+  bool encode(const Msg& m, SerializedSample& out) {
+    out.payload_.reserve(type_.getSerializedSizeProvider(const_cast<Msg*>(&m))());
+    return type_.serialize(const_cast<Msg*>(&m), &out.payload_);
+  }
+
+ private:
+  PubSubType type_;
+  Msg msg_;
 };
 
 }  // namespace edgefly::dds
