@@ -3,6 +3,7 @@
 #   edgefly-launch bringup/launch/loopback.launch.yaml --var DURATION=30 --var TRAJECTORY=circle
 #   ... --var MPC_EXTRA=solver=ceres     (one more --set for the MPC, e.g. the other backend)
 #   ... --var DDS_PROFILE=profiles.xml   (shared memory + UDPv4 instead of UDPv4 only)
+#   ... --var RECORDER_EXTRA=mcap.enabled=false   (one more --set for the recorder, e.g. no flight.mcap)
 run_dir: runs/${RUN_NAME}
 vars:
   DURATION: "40"
@@ -10,6 +11,7 @@ vars:
   DS_PORT: "11811"
   CFG: ${LAUNCH_DIR}/../uav1
   MPC_EXTRA: "solver=riccati"
+  RECORDER_EXTRA: "mcap.enabled=true"
   # DDS transports (bringup/dds/): udp-only.xml (default: ~7 % lower median latency than shared
   # memory on loopback in eight alternating flights, p99 no better; docs/results.md) or profiles.xml.
   DDS_PROFILE: udp-only.xml
@@ -34,7 +36,8 @@ processes:
     after: [discovery]
     ready: {http: "http://127.0.0.1:9104/healthz"}
   - name: recorder
-    command: [edgefly-recorder, --config, "${CFG}/recorder.yaml", --set, "output_dir=${RUN_DIR}", --duration, "${DURATION}"]
+    command: [edgefly-recorder, --config, "${CFG}/recorder.yaml", --set, "output_dir=${RUN_DIR}", --set, "${RECORDER_EXTRA}",
+              --duration, "${DURATION}"]
     after: [vehicle, mpc, relay]
     ready: {http: "http://127.0.0.1:9105/healthz"}
     role: primary

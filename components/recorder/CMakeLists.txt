@@ -4,7 +4,8 @@ add_library(edgefly::recorder_core ALIAS edgefly_recorder_core)
 target_include_directories(edgefly_recorder_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/core/include>)
 target_link_libraries(edgefly_recorder_core PRIVATE edgefly_warnings)
 
-add_executable(edgefly-recorder src/main.cpp src/recorder_node.cpp)
-target_link_libraries(edgefly-recorder PRIVATE edgefly::common edgefly::recorder_core nlohmann_json::nlohmann_json edgefly_warnings)
+add_executable(edgefly-recorder src/main.cpp src/recorder_node.cpp src/mcap_recording.cpp)
+target_link_libraries(edgefly-recorder PRIVATE edgefly::common edgefly::recorder_core edgefly::mcap nlohmann_json::nlohmann_json
+  yaml-cpp edgefly_warnings)
 set_target_properties(edgefly-recorder PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 install(TARGETS edgefly-recorder RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -2,6 +2,7 @@
 
 #include "edgefly/common/clock.hpp"
 #include "edgefly/common/convert.hpp"
+#include "edgefly/common/vehicle_topics.hpp"
 #include "edgefly/recorder/cpu.hpp"
 #include "edgefly/recorder/stats.hpp"
 
@@ -36,6 +37,7 @@ void RecorderConfig::bind(params::Table& t) {
   t.add("exclusive_ownership", &exclusive_ownership,
         "read mpc/command with EXCLUSIVE ownership, as the relay does under hot standby (then command.csv holds the "
         "played replica's commands; a SHARED reader matches no EXCLUSIVE writer)");
+  mcap.bind(t);
 }
 
 namespace {
@@ -108,16 +110,15 @@ struct RecorderNode::Impl {
   bool have_status = false;
   std::atomic<std::uint64_t> odom_count{0};
   double last_err = NAN;
+  std::atomic<std::uint64_t> undecodable{0};
+  app::RateLimitedLog undecodable_log{5.0};
 
-  std::unique_ptr<dds::Reader<nav_msgs::msg::Odometry, nav_msgs::msg::OdometryPubSubType>> odom_reader;
-  std::unique_ptr<dds::Reader<trajectory_msgs::msg::MultiDOFJointTrajectory,
-                              trajectory_msgs::msg::MultiDOFJointTrajectoryPubSubType>> ref_reader;
-  std::unique_ptr<dds::Reader<edgefly::msg::MpcCommand, edgefly::msg::MpcCommandPubSubType>> cmd_reader;
-  std::unique_ptr<dds::Reader<edgefly::msg::LoopTiming, edgefly::msg::LoopTimingPubSubType>> timing_reader;
-  std::unique_ptr<dds::Reader<edgefly::msg::RelayStatus, edgefly::msg::RelayStatusPubSubType>> status_reader;
-  std::unique_ptr<dds::Reader<edgefly::msg::MpcDiagnostics, edgefly::msg::MpcDiagnosticsPubSubType>> diag_reader;
-  std::unique_ptr<dds::Reader<mav_msgs::msg::RollPitchYawrateThrust, mav_msgs::msg::RollPitchYawrateThrustPubSubType>>
-      att_reader;
+  // Every reader takes the serialized bytes (raw), records them in flight.mcap, then decodes them
+  // with the generated type for the CSVs: one reader per topic, no re-encoding. Declared before
+  // the readers, so it outlives their callbacks.
+  std::unique_ptr<McapRecording> mcap;
+  std::unique_ptr<dds::RawReader> odom_reader, ref_reader, cmd_reader, timing_reader, status_reader, diag_reader,
+      att_reader, setpoint_reader;
 
   // CPU sampling
   struct CpuSource {
@@ -134,8 +135,41 @@ struct RecorderNode::Impl {
 
   double rel_s(TimeNs t) const { return ns_to_s(t - t0_wall); }
 
+  /// A raw reader of vehicle topic `name`: records each sample, decodes it, then calls on_msg.
+  template <class Msg, class PubSubType, class F>
+  std::unique_ptr<dds::RawReader> subscribe(const std::string& name, const dds::Qos& qos, F on_msg) {
+    const auto& topic = topics::vehicle_topic(name);
+    const int channel = mcap->add(topic, ctx.topic(name));
+    auto decoder = std::make_shared<dds::Decoder<Msg, PubSubType>>(topic.type);
+    return std::make_unique<dds::RawReader>(
+        ctx.participant(), ctx.topic(name), topic.type, qos,
+        [this, name, channel, decoder, on_msg](dds::SerializedSample& s, const dds::SampleMeta& meta) {
+          if (!mcap->record(channel, s, meta)) return;  // recording closed: in neither file
+          const Msg* m = decoder->decode(s);
+          if (m == nullptr) {  // in flight.mcap as received, not in the CSV
+            undecodable.fetch_add(1);
+            std::lock_guard<std::mutex> lock(mutex);
+            undecodable_log.warn(ctx.log(), "{}: a sample of {} bytes does not decode as {} (kept in {} only)",
+                                 ctx.topic(name), s.size(), topics::vehicle_topic(name).ros_type, config.mcap.file);
+            return;
+          }
+          on_msg(*m, meta);
+        });
+  }
+
+  /// A raw reader of vehicle topic `name` whose samples go into flight.mcap only (no CSV).
+  std::unique_ptr<dds::RawReader> record_only(const std::string& name, const dds::Qos& qos) {
+    const auto& topic = topics::vehicle_topic(name);
+    const int channel = mcap->add(topic, ctx.topic(name));
+    if (channel < 0) return nullptr;  // MCAP off: nothing to record it into
+    return std::make_unique<dds::RawReader>(
+        ctx.participant(), ctx.topic(name), topic.type, qos,
+        [this, channel](dds::SerializedSample& s, const dds::SampleMeta& meta) { mcap->record(channel, s, meta); });
+  }
+
   Impl(app::Context& c, const RecorderConfig& cfg) : ctx(c), config(cfg), dir(cfg.output_dir) {
     std::filesystem::create_directories(dir);
+    mcap = std::make_unique<McapRecording>(dir, config.mcap, ctx.log());
     odom_csv = std::make_unique<Csv>(dir / "odometry.csv", "t_s,stamp_ns,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,roll_rad,pitch_rad,yaw_rad");
     ref_csv = std::make_unique<Csv>(dir / "reference.csv", "t_s,stamp_ns,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,yaw_rad,points");
     cmd_csv = std::make_unique<Csv>(dir / "command.csv",
@@ -161,10 +195,9 @@ struct RecorderNode::Impl {
     }
     cpu_sources.push_back({"host", "host", "", {}, {}, {}});
 
-    auto& p = ctx.participant();
     const auto stream = dds::Qos::stream(50);
-    odom_reader = std::make_unique<decltype(odom_reader)::element_type>(
-        p, ctx.topic("odometry"), dds::Qos::state(), [this](const nav_msgs::msg::Odometry& m, const dds::SampleMeta&) {
+    odom_reader = subscribe<nav_msgs::msg::Odometry, nav_msgs::msg::OdometryPubSubType>(
+        "odometry", dds::Qos::state(), [this](const nav_msgs::msg::Odometry& m, const dds::SampleMeta&) {
           OdometrySample s;
           if (!convert::from_msg(m, s)) return;
           const Eigen::Vector3d rpy = euler_zyx_rad(s.q_W_B);
@@ -178,8 +211,8 @@ struct RecorderNode::Impl {
           }
           odom_count.fetch_add(1);
         });
-    ref_reader = std::make_unique<decltype(ref_reader)::element_type>(
-        p, ctx.topic("reference"), dds::Qos::state(),
+    ref_reader = subscribe<trajectory_msgs::msg::MultiDOFJointTrajectory, trajectory_msgs::msg::MultiDOFJointTrajectoryPubSubType>(
+        "reference", dds::Qos::state(),
         [this](const trajectory_msgs::msg::MultiDOFJointTrajectory& m, const dds::SampleMeta&) {
           ReferencePreview pv;
           if (!convert::from_msg(m, pv)) return;
@@ -198,8 +231,8 @@ struct RecorderNode::Impl {
     edge_stream.reliable = false;
     dds::Qos cmd_qos = edge_stream;
     cmd_qos.exclusive_ownership = config.exclusive_ownership;
-    cmd_reader = std::make_unique<decltype(cmd_reader)::element_type>(
-        p, ctx.topic("mpc/command"), cmd_qos, [this](const edgefly::msg::MpcCommand& m, const dds::SampleMeta&) {
+    cmd_reader = subscribe<edgefly::msg::MpcCommand, edgefly::msg::MpcCommandPubSubType>(
+        "mpc/command", cmd_qos, [this](const edgefly::msg::MpcCommand& m, const dds::SampleMeta&) {
           const bool has = !m.plan().empty();
           cmd_csv->row(rel_s(now_wall_ns()), m.controller_id(), m.seq(), int(m.status()), m.iterations(), m.cost(),
                        has ? m.plan()[0].thrust_mps2() : NAN, has ? m.plan()[0].roll_rad() : NAN,
@@ -212,8 +245,8 @@ struct RecorderNode::Impl {
           status_counts[command_status_name(m.status())]++;
           iterations.push_back(m.iterations());
         });
-    timing_reader = std::make_unique<decltype(timing_reader)::element_type>(
-        p, ctx.topic("relay/loop_timing"), stream, [this](const edgefly::msg::LoopTiming& m, const dds::SampleMeta&) {
+    timing_reader = subscribe<edgefly::msg::LoopTiming, edgefly::msg::LoopTimingPubSubType>(
+        "relay/loop_timing", stream, [this](const edgefly::msg::LoopTiming& m, const dds::SampleMeta&) {
           timing_csv->row(rel_s(convert::from_msg_time(m.header().stamp())), m.controller_id(), m.seq(), m.t_ttre_ms(),
                           m.t_exec_ms(), m.t_tter_ms(), m.rtt_ms(), m.solve_ms(), m.clock_offset_ms(),
                           m.offset_exact() ? 1 : 0);
@@ -228,8 +261,8 @@ struct RecorderNode::Impl {
           solve.push_back(m.solve_ms());
           timing_arrivals.push_back(convert::from_msg_time(m.header().stamp()));
         });
-    status_reader = std::make_unique<decltype(status_reader)::element_type>(
-        p, ctx.topic("relay/status"), dds::Qos::status(),
+    status_reader = subscribe<edgefly::msg::RelayStatus, edgefly::msg::RelayStatusPubSubType>(
+        "relay/status", dds::Qos::status(),
         [this](const edgefly::msg::RelayStatus& m, const dds::SampleMeta&) {
           const std::string state = relay_state_name(m.state());
           status_csv->row(rel_s(convert::from_msg_time(m.header().stamp())), state, m.active_controller(), m.accepted(),
@@ -244,8 +277,8 @@ struct RecorderNode::Impl {
           last_status = m;
           have_status = true;
         });
-    diag_reader = std::make_unique<decltype(diag_reader)::element_type>(
-        p, ctx.topic("mpc/diagnostics"), edge_stream, [this](const edgefly::msg::MpcDiagnostics& m, const dds::SampleMeta&) {
+    diag_reader = subscribe<edgefly::msg::MpcDiagnostics, edgefly::msg::MpcDiagnosticsPubSubType>(
+        "mpc/diagnostics", edge_stream, [this](const edgefly::msg::MpcDiagnostics& m, const dds::SampleMeta&) {
           diag_csv->row(rel_s(convert::from_msg_time(m.header().stamp())), m.controller_id(), m.backend(), m.seq(),
                         int(m.status()), m.iterations(), m.cost(), m.solve_time_us(), m.max_defect(),
                         m.odom_rejected_nonfinite(), m.odom_rejected_stale(), m.odom_rejected_order(),
@@ -255,12 +288,15 @@ struct RecorderNode::Impl {
           if (span.first == 0) span.first = m.solves();
           span.second = m.solves();
         });
-    att_reader = std::make_unique<decltype(att_reader)::element_type>(
-        p, ctx.topic("command/roll_pitch_yawrate_thrust"), dds::Qos::state(),
+    att_reader = subscribe<mav_msgs::msg::RollPitchYawrateThrust, mav_msgs::msg::RollPitchYawrateThrustPubSubType>(
+        "command/roll_pitch_yawrate_thrust", dds::Qos::state(),
         [this](const mav_msgs::msg::RollPitchYawrateThrust& m, const dds::SampleMeta&) {
           att_csv->row(rel_s(convert::from_msg_time(m.header().stamp())), m.roll(), m.pitch(), m.yaw_rate(),
                        m.thrust().z());
         });
+
+    // The reference generator's current sample as a pose (Foxglove draws it; reference.csv has its values).
+    setpoint_reader = record_only("setpoint", dds::Qos::state());
 
     cpu_thread = std::thread([this] { sample_cpu(); });
   }
@@ -416,7 +452,12 @@ void RecorderNode::run() {
       warned = true;
     }
     if (impl_->config.progress_period_s > 0) impl_->progress();
+    impl_->mcap->tick();
   }
+  // Samples arriving from here on are in neither flight.mcap nor the CSVs (their counts match).
+  impl_->mcap->close();
+  if (const auto n = impl_->undecodable.load(); n > 0)
+    ctx.log().warn("{} samples did not decode: in {} as received, not in the CSVs", n, impl_->config.mcap.file);
   impl_->stop.store(true);
   if (impl_->cpu_thread.joinable()) impl_->cpu_thread.join();
   const auto j = impl_->summary();

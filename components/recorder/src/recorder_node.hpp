@@ -1,9 +1,12 @@
 // edgefly-recorder: subscribes every topic of one vehicle and writes a run folder — a CSV per
-// stream, CPU usage over time, and summary.json with the paper's timing chain and tracking error.
+// stream, CPU usage over time, summary.json with the paper's timing chain and tracking error, and
+// flight.mcap with every sample as received (for Foxglove and ros2 bag).
 #pragma once
 
 #include "edgefly/common/app.hpp"
 #include "edgefly/common/types.hpp"
+
+#include "mcap_recording.hpp"
 
 #include <map>
 #include <memory>
@@ -22,6 +25,7 @@ struct RecorderConfig {
   std::string cpu_cgroups;             // comma-separated name=/sys/fs/cgroup/... folders to sample
   double wait_for_data_s = 30.0;       // give up (exit 1) if no odometry arrives within this
   bool exclusive_ownership = false;  // read mpc/command as the relay does under hot standby
+  McapConfig mcap;                     // flight.mcap beside the CSVs
   void bind(params::Table& t);
 };
 
