@@ -1,5 +1,5 @@
 # Every component is a core library (math, Eigen/std only), a node (DDS I/O) and a small main.
-set(EDGEFLY_COMPONENTS "state_publisher;reference_generator;command_relay;mpc;recorder;link_emulator;launch;tools;fleet"
+set(EDGEFLY_COMPONENTS "state_publisher;reference_generator;command_relay;mpc;recorder;link_emulator;launch;tools;fleet;foxglove_bridge"
     CACHE STRING "Components to build (all by default)")
 add_subdirectory(common)
 foreach(component IN LISTS EDGEFLY_COMPONENTS)
