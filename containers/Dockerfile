@@ -68,7 +68,7 @@ LABEL org.opencontainers.image.title="edgefly" \
 RUN apt-get update -qq \
  && apt-get install -y -qq --no-install-recommends \
       libfastrtps2.9 libfastcdr1 libceres3 liburdfdom-model3.0 libtinyxml2.6.2v5 libyaml-cpp0.7 libspdlog1.10 libfmt9 \
-      libtinyxml2-9 libcpp-httplib0.11 libssl3 libbrotli1 zlib1g fastdds-tools > /dev/null \
+      libtinyxml2-9 libcpp-httplib0.11 libssl3 libbrotli1 zlib1g libzstd1 fastdds-tools > /dev/null \
  && rm -rf /var/lib/apt/lists/* /var/cache/apt/*.bin /usr/share/doc/* /usr/share/man/*
 RUN groupadd --gid 10001 edgefly \
  && useradd --uid 10001 --gid 10001 --home-dir /var/lib/edgefly --create-home --shell /usr/sbin/nologin edgefly
