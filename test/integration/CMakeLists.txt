@@ -20,3 +20,11 @@ foreach(mode IN ITEMS circle failsafe robot)
     ENVIRONMENT "EDGEFLY_BIN=${PROJECT_BINARY_DIR}/bin")
 endforeach()
 add_subdirectory(identify)
+
+# The ecosystem's own readers on a real flight: flight.mcap through @mcap/core + @foxglove/rosmsg2-
+# serialization, and the live bridge through @foxglove/ws-protocol (test/ecosystem, npm ci).
+foreach(check IN ITEMS mcap foxglove)
+  add_test(NAME integration.ecosystem.${check} COMMAND bash ${PROJECT_SOURCE_DIR}/test/ecosystem/${check}_flight.sh)
+  set_tests_properties(integration.ecosystem.${check} PROPERTIES LABELS integration TIMEOUT 240 RUN_SERIAL TRUE
+    SKIP_RETURN_CODE 77 ENVIRONMENT "EDGEFLY_BIN=${PROJECT_BINARY_DIR}/bin")
+endforeach()

@@ -390,7 +390,9 @@ Writer::Writer(const std::string& path, const WriterOptions& options) : impl_(st
   d.out.str(d.opt.profile);
   d.out.str(d.opt.library);
   d.out.end_record(at);
-  if (!d.put(d.out, &d.data_crc) || std::fflush(d.file) != 0) {
+  bool ok = d.put(d.out, &d.data_crc);
+  if (ok && std::fflush(d.file) != 0) ok = d.fail("flush");
+  if (!ok) {
     const std::string e = d.error_text;
     std::fclose(d.file);
     if (d.zstd) ZSTD_freeCCtx(d.zstd);

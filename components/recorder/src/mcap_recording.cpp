@@ -68,11 +68,11 @@ bool McapRecording::record(int channel, const dds::SerializedSample& s, const dd
   if (writer_->write(static_cast<std::uint16_t>(channel), static_cast<std::uint32_t>(meta.writer_sequence), log_ns,
                      publish_ns, s.data(), s.size()))
     return true;
-  if (!logged_error_ && !writer_->error().empty()) {
-    log_.error("flight.mcap: {}; the recording stops here (the CSVs too, to stay equal)", writer_->error());
-    logged_error_ = true;
-  }
-  return false;
+  if (closed_.load()) return false;  // the end of the recording: in neither file
+  // An I/O error (e.g. a full disk): flight.mcap ends here, the CSVs go on (they are the run's record).
+  if (!logged_error_.exchange(true))
+    log_.error("{}: {}; the MCAP file ends here (no index), the CSVs go on", path_.string(), writer_->error());
+  return true;
 }
 
 void McapRecording::tick() {
@@ -80,8 +80,7 @@ void McapRecording::tick() {
 }
 
 void McapRecording::close() {
-  if (!writer_ || closed_) return;
-  closed_ = true;
+  if (!writer_ || closed_.exchange(true)) return;
   writer_->close();  // the writer stays: samples still arriving are refused (record() == false)
   const auto st = writer_->stats();
   if (!writer_->error().empty()) {

@@ -11,6 +11,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <atomic>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -38,7 +39,8 @@ class McapRecording {
   /// A channel for `topic` on DDS topic `dds_topic` (before its samples arrive); -1 when disabled.
   int add(const topics::VehicleTopic& topic, const std::string& dds_topic);
   /// Records one sample on `channel`. False once closed: the caller then leaves the sample out of
-  /// its CSV too, so both hold the same samples. Always true when disabled.
+  /// its CSV too, so both hold the same samples. True when disabled, and after a write error (logged
+  /// once): the file ends there, the CSVs go on. Thread-safe.
   bool record(int channel, const dds::SerializedSample& s, const dds::SampleMeta& meta);
   /// About once a second: a quiet stream's chunk still reaches the disk within chunk_max_s.
   void tick();
@@ -50,8 +52,8 @@ class McapRecording {
   spdlog::logger& log_;
   std::filesystem::path path_;
   std::unique_ptr<mcap::Writer> writer_;
-  bool closed_ = false;
-  bool logged_error_ = false;
+  std::atomic<bool> closed_{false};
+  std::atomic<bool> logged_error_{false};
 };
 
 }  // namespace edgefly::recorder

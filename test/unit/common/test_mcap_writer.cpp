@@ -296,6 +296,14 @@ TEST(McapWriter, ConcurrentWritersLoseNothing) {
 
 TEST(McapWriter, BadArgumentsAndPaths) {
   EXPECT_THROW(Writer("/nonexistent-dir/x.mcap", WriterOptions{}), std::runtime_error);
+  if (fs::exists("/dev/full")) {  // a full disk: the header's flush fails, named
+    try {
+      Writer w("/dev/full", WriterOptions{});
+      ADD_FAILURE() << "writing to /dev/full succeeded";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("/dev/full: No space left on device"), std::string::npos) << e.what();
+    }
+  }
   EXPECT_EQ(compression_from_string("zstd"), Compression::kZstd);
   EXPECT_EQ(compression_from_string("none"), Compression::kNone);
   EXPECT_THROW(compression_from_string("lz4"), std::invalid_argument);
