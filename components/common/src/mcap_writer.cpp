@@ -2,6 +2,9 @@
 // "Records"; all integers little-endian, strings and maps uint32-length-prefixed.
 #include "edgefly/common/mcap_writer.hpp"
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 #include <zlib.h>
 #include <zstd.h>
 
@@ -186,6 +189,14 @@ struct Writer::Impl {
 
   // The file thread: writes each pending chunk, then hands the buffer back.
   void file_loop() {
+    if (opt.file_thread_nice > 0) {
+      // Background work: lower this thread only (Linux applies nice per thread). Best effort: a
+      // failure leaves it at the process's priority.
+      const auto tid = static_cast<id_t>(::syscall(SYS_gettid));
+      errno = 0;
+      const int now = ::getpriority(PRIO_PROCESS, tid);
+      if (errno == 0) ::setpriority(PRIO_PROCESS, tid, std::min(19, now + opt.file_thread_nice));
+    }
     std::unique_lock<std::mutex> lock(mutex);
     for (;;) {
       cv.wait(lock, [&] { return pending_full || stop; });

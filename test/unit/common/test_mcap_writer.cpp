@@ -9,6 +9,9 @@
 #include <algorithm>
 #include <csignal>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <thread>
 #include <unistd.h>
@@ -291,6 +294,38 @@ TEST(McapWriter, ConcurrentWritersLoseNothing) {
         EXPECT_EQ(m.sequence, next++);
       }
   }
+  fs::remove(path);
+}
+
+// The compressing thread runs niced, so it yields to the control loop on a busy host.
+TEST(McapWriter, TheFileThreadIsNiced) {
+  errno = 0;
+  const int own = ::getpriority(PRIO_PROCESS, 0);
+  ASSERT_EQ(errno, 0);
+  if (own >= 19) GTEST_SKIP() << "the test runs at nice 19 already: a niced thread cannot be told apart";
+  const auto nices = [] {
+    std::vector<int> out;
+    for (const auto& e : fs::directory_iterator("/proc/self/task")) {
+      std::ifstream in(e.path() / "stat");
+      std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      std::istringstream rest(stat.substr(stat.rfind(')') + 2));  // fields from 3 on (comm may hold spaces)
+      std::string f;
+      for (int i = 3; i <= 19 && rest >> f; ++i)
+        if (i == 19) out.push_back(std::stoi(f));
+    }
+    return out;
+  };
+  const auto path = temp_path("nice.mcap");
+  WriterOptions o;
+  o.file_thread_nice = 7;
+  Writer w(path, o);
+  bool found = false;
+  for (int i = 0; i < 100 && !found; ++i) {  // the thread sets its nice as it starts
+    for (int n : nices()) found = found || n == std::min(19, own + 7);
+    if (!found) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_TRUE(found) << "no thread at nice " << std::min(19, own + 7);
+  w.close();
   fs::remove(path);
 }
 

@@ -36,6 +36,8 @@ struct WriterOptions {
   int zstd_level = 1;                    // fastest level: the recorder shares the cores with the loop
   std::size_t chunk_size_bytes = 1 << 20;  // uncompressed records per chunk (a larger message gets its own)
   double chunk_max_s = 1.0;              // a chunk whose oldest message is this old (log time) is closed
+  int file_thread_nice = 10;             // the compressing thread's nice increment (Linux, per thread): on a
+                                         // busy host it yields to the control loop's processes
 };
 
 struct WriterStats {
