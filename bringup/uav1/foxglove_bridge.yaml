@@ -10,4 +10,4 @@ client:
   max_queued_kib: 8192
   stall_timeout_s: 5
 metrics:
-  port: 9108
+  port: 9109
