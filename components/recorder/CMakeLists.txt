@@ -5,7 +5,8 @@ target_include_directories(edgefly_recorder_core PUBLIC $<BUILD_INTERFACE:${CMAK
 # nlohmann: the header-only summary_json.hpp (the JSON shape of a Stats) for every summary writer.
 target_link_libraries(edgefly_recorder_core PUBLIC edgefly::types nlohmann_json::nlohmann_json PRIVATE edgefly_warnings)
 
-add_executable(edgefly-recorder src/main.cpp src/recorder_node.cpp)
-target_link_libraries(edgefly-recorder PRIVATE edgefly::common edgefly::recorder_core nlohmann_json::nlohmann_json edgefly_warnings)
+add_executable(edgefly-recorder src/main.cpp src/recorder_node.cpp src/mcap_recording.cpp)
+target_link_libraries(edgefly-recorder PRIVATE edgefly::common edgefly::recorder_core edgefly::mcap nlohmann_json::nlohmann_json
+  yaml-cpp edgefly_warnings)
 set_target_properties(edgefly-recorder PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 install(TARGETS edgefly-recorder RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
