@@ -17,14 +17,19 @@ add_library(edgefly::host_id ALIAS edgefly_host_id)
 target_include_directories(edgefly_host_id PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(edgefly_host_id PRIVATE edgefly_warnings)
 
+# edgefly_security: start-up checks of the DDS Security material (OpenSSL C API, signed XML via
+# tinyxml2; no DDS header), called by edgefly_common's participant factory and unit-tested alone.
+find_package(OpenSSL REQUIRED)
+add_library(edgefly_security STATIC src/security.cpp)
+add_library(edgefly::security ALIAS edgefly_security)
+target_include_directories(edgefly_security PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(edgefly_security PUBLIC edgefly::params PRIVATE OpenSSL::Crypto tinyxml2::tinyxml2 edgefly_warnings)
+
 # edgefly_common: DDS plumbing, clocks, metrics/HTTP, the app frame and message conversion.
-add_library(edgefly_common STATIC src/dds.cpp src/clock.cpp src/metrics.cpp src/app.cpp src/convert.cpp src/security.cpp)
+add_library(edgefly_common STATIC src/dds.cpp src/clock.cpp src/metrics.cpp src/app.cpp src/convert.cpp)
 add_library(edgefly::common ALIAS edgefly_common)
 target_include_directories(edgefly_common PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_compile_definitions(edgefly_common PRIVATE EDGEFLY_VERSION="${PROJECT_VERSION}")
 target_link_libraries(edgefly_common
   PUBLIC edgefly::types edgefly::params edgefly::host_id edgefly::msgs fastrtps fastcdr CLI11::CLI11 spdlog::spdlog Threads::Threads
-  PRIVATE PkgConfig::httplib edgefly_warnings)
-# security.cpp: start-up checks of the DDS Security material (OpenSSL C API, signed XML via tinyxml2).
-find_package(OpenSSL REQUIRED)
-target_link_libraries(edgefly_common PRIVATE OpenSSL::Crypto tinyxml2::tinyxml2)
+  PRIVATE PkgConfig::httplib edgefly::security edgefly_warnings)

@@ -160,7 +160,22 @@ class Checker {
     }
     const std::string path = uri.substr(7);
     std::ifstream f(path);
-    if (!f && std::filesystem::exists(path)) {
+    // The error_code form: the throwing exists() would end the checks with a bare "filesystem error"
+    // when a folder on the way cannot be searched.
+    std::error_code ec;
+    const bool exists = std::filesystem::exists(path, ec);
+    if (!f && ec == std::errc::permission_denied) {
+      std::string dir = std::filesystem::path(path).parent_path().string();
+      for (auto d = std::filesystem::path(path).parent_path(); !d.empty(); d = d.parent_path()) {
+        if (::access(d.c_str(), X_OK) != 0) dir = d.string();  // the outermost folder this process cannot search
+        if (d == d.root_path()) break;
+      }
+      problem(what + ": " + path + ": this process (uid " + std::to_string(::getuid()) + ") cannot search " + dir +
+              ". Fix: let this user reach the material (chmod o+x on the folders, or scripts/make-pki DIR --owner " +
+              std::to_string(::getuid()) + ":" + std::to_string(::getgid()) + " with DIR readable by it)");
+      return std::nullopt;
+    }
+    if (!f && exists) {
       // Typical in containers: the material belongs to the user who ran make-pki, keys mode 600.
       problem(what + ": " + path + " exists but this process (uid " + std::to_string(::getuid()) +
               ") cannot read it. Fix: give the files to that user (scripts/make-pki DIR --owner " +
