@@ -5,13 +5,15 @@ target_link_libraries(edgefly-sec-rogue PRIVATE edgefly::common edgefly_warnings
 set_target_properties(edgefly-sec-rogue PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 add_test(NAME system.security.startup_checks COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/startup_checks.sh)
+# Exit 77 (SKIP_RETURN_CODE) when a case cannot run here, with the reason: never a pass.
 set_tests_properties(system.security.startup_checks PROPERTIES LABELS "system;security" TIMEOUT 120
-  ENVIRONMENT "EDGEFLY_BIN=${PROJECT_BINARY_DIR}/bin")
-# The flights: one loop at a time on a 2-core host (RUN_SERIAL); capture needs root for tcpdump.
+  SKIP_RETURN_CODE 77 ENVIRONMENT "EDGEFLY_BIN=${PROJECT_BINARY_DIR}/bin")
+# The flights: one loop at a time on a 2-core host (RUN_SERIAL); capture needs tcpdump (root or
+# CAP_NET_RAW), else it exits 77.
 foreach(mode IN ITEMS circle intruders capture overhead)
   add_test(NAME system.security.${mode} COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/secure_loop.sh ${mode})
   set_tests_properties(system.security.${mode} PROPERTIES LABELS "system;security" TIMEOUT 300 RUN_SERIAL TRUE
-    ENVIRONMENT "EDGEFLY_BIN=${PROJECT_BINARY_DIR}/bin")
+    SKIP_RETURN_CODE 77 ENVIRONMENT "EDGEFLY_BIN=${PROJECT_BINARY_DIR}/bin")
 endforeach()
 # The overhead test is a regression guard (security must not triple the loop's RTT): a timing ratio
 # on a shared 2-core host is too noisy to gate CI on the 2x target, which scripts/bench-security

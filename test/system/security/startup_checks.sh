@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The start-up checks of the security material (components/common/src/security.cpp): each broken
 # variant of a valid PKI must stop the process before DDS starts, with exit code 2 and a message
-# that names the problem; the valid PKI must start (exit 0).
+# that names the problem; the valid PKI must start (exit 0), the positive control of every case.
+# Exit 0 pass, 1 FAIL, 77 SKIP (a case that cannot run here, named; the other cases still ran).
 source "$(dirname "$0")/lib.sh"
 pki=$(make_pki)
 domain=66
@@ -22,7 +23,6 @@ expect() {
   fi
   ok "$name: exit $rc, '$(grep -F -- "$text" "$work/$name.out" | head -1 | cut -c1-150)...'"
 }
-resign() { openssl smime -sign -text -in "$1/$2.xml" -out "$1/$2.smime" -signer "$1/ca_cert.pem" -inkey "$1/private/ca_key.pem"; }
 
 echo "startup checks:"
 expect valid 0 "rogue summary" "$pki"
@@ -65,16 +65,21 @@ expect permissions_other_signer 2 "signature does not verify with the permission
 
 expect missing_role 2 "identities in" "$pki" --set dds.security_role=nobody
 
-# Material another user owns (keys mode 600), as in a container that runs as uid 10001 on a PKI made
-# without --owner: the start-up check names the uid and the fix. Needs root to switch users.
-if [ "$(id -u)" -eq 0 ] && command -v setpriv > /dev/null; then
-  d=$(variant unreadable)
+# Material this process cannot read, as in a container that runs as uid 10001 on a PKI made without
+# --owner: the start-up check names the uid and the fix. As root (which reads any file) the check
+# runs as uid 10001 through setpriv; otherwise the key is made unreadable to this user (mode 000).
+not_run=""
+d=$(variant unreadable)
+if [ "$(id -u)" -ne 0 ]; then
+  chmod 000 "$d/mpc_key.pem"
+  expect unreadable_key 2 "exists but this process (uid $(id -u)) cannot read it" "$d"
+elif command -v setpriv > /dev/null; then
   chmod o+x "$work"
   RUN_AS=(setpriv --reuid=10001 --regid=10001 --clear-groups)
   expect unreadable_key 2 "exists but this process (uid 10001) cannot read it" "$d"
   RUN_AS=()
 else
-  echo "  note unreadable_key not checked: needs root and setpriv to run as another uid"
+  not_run="unreadable_key: running as root without setpriv (util-linux), so no file is unreadable to this process"
 fi
 
 # A non-file:// URI from an XML profile (security properties in FASTRTPS_DEFAULT_PROFILES_FILE).
@@ -101,4 +106,5 @@ cat > "$work/profile.xml" <<XML
 </profiles>
 XML
 FASTRTPS_DEFAULT_PROFILES_FILE="$work/profile.xml" expect non_file_uri 2 "is not a file:// URI" none
+[ -z "$not_run" ] || skip "$not_run (every other case passed)"
 echo "startup_checks: all passed"
