@@ -24,7 +24,8 @@ def flight_row(run, t0, t1):
     """The numbers of one flight from runs/RUN/summary.json."""
     s = json.load(open(f"runs/{run}/summary.json"))
     r = s["timing"]["rtt_ms"]
-    cpu = {k: round(v["total_pct"], 1) for k, v in s["cpu"].items() if isinstance(v, dict)}
+    cpu = {k: None if v["total_pct"] is None else round(v["total_pct"], 1)  # null: no CPU sample
+           for k, v in s["cpu"].items() if isinstance(v, dict)}
     return {"run": run, "start_s": t0, "end_s": t1, "duration_s": s["duration_s"],
             "relay_final_state": s["relay"]["final_state"], "rtt_count": r["count"],
             "rtt_median_ms": r["median"], "rtt_p99_ms": r["p99"],
