@@ -27,3 +27,13 @@ gtest_discover_tests(common_mcap_writer_test PROPERTIES SKIP_REGULAR_EXPRESSION 
 add_executable(common_raw_sample_test test_raw_sample.cpp)
 target_link_libraries(common_raw_sample_test PRIVATE edgefly::common GTest::gtest_main edgefly_warnings)
 gtest_discover_tests(common_raw_sample_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" LABELS unit)
+
+# The DDS Security start-up checks against broken PKIs made at test time (scripts/make-pki, openssl).
+add_executable(common_security_test test_security.cpp)
+target_link_libraries(common_security_test PRIVATE edgefly::security GTest::gtest_main edgefly_warnings)
+target_compile_definitions(common_security_test PRIVATE EDGEFLY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# One ctest process for its 23 cases: the PKI is made once per process (about 18 s), so one ctest per
+# case (gtest_discover_tests) made 23 PKIs and took 288 s on a loaded machine.
+add_test(NAME unit.common.security COMMAND common_security_test)
+set_tests_properties(unit.common.security PROPERTIES LABELS "unit;security" TIMEOUT 600
+  SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
