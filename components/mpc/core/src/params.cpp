@@ -21,8 +21,10 @@ void bind(params::Table& t, Params& p) {
   t.add("dt_s", &p.dt_s, "[s] discretisation step of the model (forward Euler) and of the plan", 1e-3, 0.1);
   t.add("solver", &p.solver, "optimiser backend", {"riccati", "ceres"});
 
-  t.add("model.drag_coefficients_1ps", &p.drag_coefficients_1ps, "[1/s] linear drag Ax, Ay, Az (world frame)", 3,
-        0.0, 5.0);
+  t.add("model.drag_coefficients_1ps", &p.drag_coefficients_1ps,
+        "[1/s] linear drag Ax, Ay, Az (world frame); the default is generic, the shipped Firefly's identified "
+        "model is in bringup/uav1/mpc.yaml (edgefly-identify, docs/identify.md)",
+        3, 0.0, 5.0);
   t.add("model.roll_gain", &p.roll_gain, "K_phi: steady-state roll per roll reference", 0.2, 5.0);
   t.add("model.pitch_gain", &p.pitch_gain, "K_theta: steady-state pitch per pitch reference", 0.2, 5.0);
   t.add("model.roll_time_constant_s", &p.roll_time_constant_s, "[s] tau_phi of the closed attitude loop", 0.01,

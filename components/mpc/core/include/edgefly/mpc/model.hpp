@@ -35,7 +35,7 @@ enum : int { kThrust = 0, kRollRef, kPitchRef };
 
 /// Model constants (from Params) plus the yaw the horizon is held at.
 struct Model {
-  double drag[3] = {0.01, 0.01, 0.0};  // [1/s]
+  double drag[3] = {0.01, 0.01, 0.0};  // [1/s] (the generic defaults of Params; from() sets them)
   double k_roll = 1.0, k_pitch = 1.0;
   double tau_roll_s = 0.1, tau_pitch_s = 0.1;
   double thrust_scale = 1.0;

@@ -22,13 +22,15 @@ struct Params {
   std::string solver = "riccati";  // "riccati" | "ceres"
 
   // ---- model (Eq. 1, drag acting as -diag(A) v)
-  // Linear drag of the Firefly in rotors_simulator is small; 0.01 1/s keeps the model honest at
-  // the 1-2 m/s of our trajectories (identify it from flight data later).
+  // Generic defaults, not any vehicle's: an almost drag-free multirotor with an ideal first-order
+  // attitude loop. The shipped vehicle's identified model (the simulated Firefly: A = 0.187 1/s in x
+  // and y, 18x this default) is in bringup/uav1/mpc.yaml, the config every launch file, the compose
+  // file and the image use; identify another vehicle with edgefly-identify (docs/identify.md).
   std::vector<double> drag_coefficients_1ps{0.01, 0.01, 0.0};
   double roll_gain = 1.0;             // K_phi: steady-state roll / roll reference
   double pitch_gain = 1.0;            // K_theta
-  double roll_time_constant_s = 0.1;  // tau_phi: the simulator's attitude loop is tuned to ~0.1 s
-  double pitch_time_constant_s = 0.1; // tau_theta
+  double roll_time_constant_s = 0.1;  // tau_phi [s] of the closed attitude loop
+  double pitch_time_constant_s = 0.1; // tau_theta [s]
   double thrust_scale = 1.0;          // actual acceleration / commanded mass-normalised thrust
 
   // ---- weights of Eq. 2 (diagonals; tuned for a 1 m step < 10% overshoot and the 2 m circle)
