@@ -64,7 +64,7 @@ inline ReferenceSample setpoint(const Eigen::Vector3d& p, double yaw = 0.0) {
   return s;
 }
 
-/// The circle of the paper's experiments: radius 2 m, period 20 s, altitude 2 m.
+/// The circle of our flights (the paper flies a circle; radius, period and altitude are ours): 2 m, 20 s, 2 m.
 inline ReferenceSample circle(double t_s) {
   const double r = 2.0, w = 2.0 * kPi / 20.0;
   ReferenceSample s;

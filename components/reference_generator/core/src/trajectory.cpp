@@ -79,7 +79,8 @@ class CirclePath : public Path {
   double r_, w_, period_s_, z_m_, phase_;
 };
 
-// The circle climbing linearly z0 -> z1 over D, then circling at z1 (the paper's helix).
+// The circle climbing linearly z0 -> z1 over D, then circling at z1 (the helix the paper flies; its
+// radius, period and heights are ours: the paper gives only the flight duration).
 class HelixPath final : public CirclePath {
  public:
   HelixPath(const Eigen::Vector2d& c, double radius_m, double period_s, double z0_m, double z1_m, double climb_s,

@@ -1,6 +1,6 @@
 // Configuration of the reference generator: one struct, declared once into a params::Table by bind().
-// Defaults are the paper's trajectories (circle and helix, radius 2 m, period 20 s, helix 1 -> 5 m
-// over 80 s). validate() refuses anything the vehicle limits cannot fly, naming the key and the fix.
+// Defaults: the circle and helix the paper flies, with our numbers (radius 2 m, period 20 s, altitude
+// 2 m, helix 1 -> 5 m over 80 s: the paper gives only the 80 s flight duration). validate() refuses anything the vehicle limits cannot fly, naming the key and the fix.
 #pragma once
 
 #include <string>
