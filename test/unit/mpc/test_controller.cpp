@@ -79,6 +79,7 @@ INSTANTIATE_TEST_SUITE_P(Mpc, MpcClosedLoop, ::testing::Values("riccati", "ceres
 // problem: first input within 1e-5 of the same problem solved from scratch to 1e-12.
 TEST(MpcController, OneIterationExitsStillGiveTheOptimalPlan) {
   Params p;
+  p.scheme = "sqp";  // the KKT exit of the sqp scheme (rti: test_schemes.cpp)
   Plant plant(p);
   plant.x = test::hover_state(test::circle(0.0).p_W);
   plant.x.segment<3>(kVx) = test::circle(0.0).v_W;

@@ -86,6 +86,28 @@ TEST(MpcRiccatiNoAlloc, ControllerStepDoesNotAllocate) {
   EXPECT_EQ(total, 0);
 }
 
+TEST(MpcRiccatiNoAlloc, RealTimeIterationDoesNotAllocate) {
+  Params p;
+  p.scheme = "rti";
+  RiccatiSolver solver(p);
+  ProblemData d = test::setpoint_problem(p, test::hover_state({0, 0, 2}), {3.0, -3.0, 4.0}, 0.3);
+  g_allocations = 0;
+  g_counting = true;
+  const SolveStats cold = solver.solve(d);  // cold start: iterated to tolerance
+  SolveStats warm;
+  for (int i = 0; i < 5; ++i) {
+    d.x0 = solver.states()[1];
+    d.u_prev = solver.inputs()[0];
+    solver.shift(1);
+    warm = solver.solve(d);
+  }
+  g_counting = false;
+  EXPECT_TRUE(cold.usable && cold.cold_start);
+  EXPECT_TRUE(warm.usable && !warm.cold_start);
+  EXPECT_EQ(warm.iterations, 1);
+  EXPECT_EQ(g_allocations.load(), 0);
+}
+
 // Sanity check that the counter works at all (a test that cannot fail is a defect).
 TEST(MpcRiccatiNoAlloc, CounterSeesAllocations) {
   g_allocations = 0;

@@ -148,7 +148,8 @@ TEST(MpcBackendsAgree, CeresIsFeasibleButNotOptimalOnSaturatedProblems) {
 }
 
 TEST(MpcRiccati, ShiftedWarmStartConvergesInFewIterations) {
-  const Params p;
+  Params p;
+  p.scheme = "sqp";  // warm starts iterated to tolerance (rti takes one iteration: test_schemes.cpp)
   RiccatiSolver s(p);
   ProblemData d = setpoint_problem(p, hover_state({0, 0, 2}), {0.5, 0.0, 2.0});
   const SolveStats first = s.solve(d);

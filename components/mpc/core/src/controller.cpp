@@ -195,6 +195,7 @@ const Result& Controller::step(const OdometrySample& odom, const ReferencePrevie
   const int n = params_.horizon_steps;
   result_.iterations = 0;
   result_.solve_time_us = 0.0;
+  result_.solve_stats = SolveStats{};
   result_.safe_plan_reason = "";
   result_.dt_s = params_.dt_s;
 
@@ -245,6 +246,7 @@ const Result& Controller::step(const OdometrySample& odom, const ReferencePrevie
   const SolveStats stats = solver_->solve(data_);
   result_.solve_time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   result_.iterations = stats.iterations;
+  result_.solve_stats = stats;
 
   // 6. Publish the plan, or the safe plan if anything is off.
   const auto& u = solver_->inputs();

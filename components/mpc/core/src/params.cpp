@@ -58,8 +58,12 @@ void bind(params::Table& t, Params& p) {
         "predict the measured state forward by the loop delay with the inputs already sent");
   t.add("delay.max_s", &p.max_delay_s, "[s] largest delay compensated (larger ones are clamped)", 0.0, 2.0);
 
+  t.add("solver_options.scheme", &p.scheme,
+        "riccati: sqp = SQP iterations until tolerance (at most max_iterations); rti = real-time iteration, "
+        "one SQP iteration per sample from the shifted warm start, KKT residual reported",
+        {"sqp", "rti"});
   t.add("solver_options.max_iterations", &p.max_iterations,
-        "riccati: SQP iterations per solve; ceres: LM iterations per Solve call", 1, 1000);
+        "riccati sqp: SQP iterations per solve (rti: always 1); ceres: LM iterations per Solve call", 1, 1000);
   t.add("solver_options.tolerance", &p.tolerance, "riccati convergence: max |SQP step| and max |dynamics defect|",
         1e-14, 1.0);
   t.add("solver_options.qp_max_iterations", &p.qp_max_iterations,

@@ -4,6 +4,7 @@
 #include <Eigen/LU>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -15,6 +16,9 @@ constexpr int kMaxBacktracks = 10;  // step 2^-10 at the smallest
 constexpr double kNuMargin = 1.2;   // l1 penalty nu above the largest QP multiplier (exactness)
 
 std::size_t idx(int k) { return static_cast<std::size_t>(k); }
+
+using Clock = std::chrono::steady_clock;
+double us_since(Clock::time_point t0) { return std::chrono::duration<double, std::micro>(Clock::now() - t0).count(); }
 
 
 /// A * dx (A's nonzeros: see times_A in model.hpp).
@@ -37,6 +41,7 @@ RiccatiSolver::RiccatiSolver(const Params& p)
       max_iterations_(p.max_iterations),
       tolerance_(p.tolerance),
       qp_max_iterations_(p.qp_max_iterations),
+      rti_(p.scheme == "rti"),
       x_(idx(n_ + 1), StateVec::Zero()),
       x_try_(idx(n_ + 1), StateVec::Zero()),
       u_(idx(n_), InputVec::Zero()),
@@ -352,6 +357,10 @@ int RiccatiSolver::solve_qp(const ProblemData& data, bool* converged, bool* posi
 
 SolveStats RiccatiSolver::solve(const ProblemData& data) {
   SolveStats stats;
+  // A cold start (first solve, or after reset()) has no warm start worth one iteration: it is
+  // iterated to tolerance in both schemes.
+  stats.cold_start = seed_hover_;
+  const bool one_iteration = rti_ && !stats.cold_start;
   if (seed_hover_) seed(data);
   x_[0] = data.x0;
   for (auto& u : u_) u = u.cwiseMax(data.u_min).cwiseMin(data.u_max);
@@ -365,18 +374,29 @@ SolveStats RiccatiSolver::solve(const ProblemData& data) {
   // so a Newton step is about |projected gradient| / (2 q_u) at most: measured over the benchmark
   // scenarios, the step after a KKT test was at most 3.8x the residual (<= 5x, the bound below).
   const double kkt_tolerance = tolerance_ * Wu.minCoeff();
+  auto t_phase = Clock::now();
   evaluate(data, x_, u_, &cost, &l1, &dmax);
   linearise(data, true);
+  stats.linearise_us += us_since(t_phase);
+  // One QP (exact Hessian, or Gauss-Newton after clear_curvature()), counted and timed.
+  const auto qp = [&](bool* ok, bool* positive_definite) {
+    const auto t0 = Clock::now();
+    stats.qp_iterations += solve_qp(data, ok, positive_definite);
+    ++stats.qp_solves;
+    if (!*ok) ++stats.qp_unsettled;
+    stats.qp_us += us_since(t0);
+  };
 
   for (int iter = 1; iter <= max_iterations_; ++iter) {
     // Exact Lagrangian Hessian (Newton-type SQP); if it is not positive definite on the free inputs
     // or gives no descent, this iteration falls back to Gauss-Newton (always convex). The
     // linearisation at the current iterate is done (before the loop or at the end of the last iteration).
     bool qp_ok = false, pd = false;
-    stats.qp_iterations += solve_qp(data, &qp_ok, &pd);
+    qp(&qp_ok, &pd);
     if (!pd || !qp_ok) {
       clear_curvature();
-      stats.qp_iterations += solve_qp(data, &qp_ok, &pd);
+      ++stats.gauss_newton_resolves;
+      qp(&qp_ok, &pd);
     }
     stats.iterations = iter;
 
@@ -404,10 +424,12 @@ SolveStats RiccatiSolver::solve(const ProblemData& data) {
     if (slope >= 0.0 && step_max > tolerance_) {
       // Not a descent direction (indefinite Newton model): take the Gauss-Newton step instead.
       clear_curvature();
-      stats.qp_iterations += solve_qp(data, &qp_ok, &pd);
+      ++stats.gauss_newton_resolves;
+      qp(&qp_ok, &pd);
       measure();
     }
     const double merit = cost + nu * l1;
+    t_phase = Clock::now();
 
     // Backtracking line search on the l1 merit.
     double alpha = 1.0, c_try = 0.0, l1_try = 0.0, dmax_try = 0.0;
@@ -422,7 +444,10 @@ SolveStats RiccatiSolver::solve(const ProblemData& data) {
       }
       evaluate(data, x_try_, u_try_, &c_try, &l1_try, &dmax_try);
       if (std::isfinite(c_try) && c_try + nu * l1_try <= merit + kArmijo * alpha * std::min(slope, 0.0)) break;
-      if (bt < kMaxBacktracks) alpha *= 0.5;
+      if (bt < kMaxBacktracks) {
+        alpha *= 0.5;
+        ++stats.line_search_backtracks;
+      }
     }
     // Accept (the smallest step too: the merit model can be off far from the solution).
     for (int k = 0; k < n_; ++k) u_[idx(k)] = u_try_[idx(k)].cwiseMax(data.u_min).cwiseMin(data.u_max);
@@ -430,7 +455,19 @@ SolveStats RiccatiSolver::solve(const ProblemData& data) {
     cost = c_try;
     l1 = l1_try;
     dmax = dmax_try;
+    stats.line_search_us += us_since(t_phase);
 
+    if (one_iteration) {
+      // Real-time iteration: one iteration, then the KKT residual of the plan returned at its own
+      // linearisation (the next solve re-linearises at the shifted iterate anyway: new state, new yaw).
+      t_phase = Clock::now();
+      linearise(data, true);
+      stats.kkt_residual = kkt_residual(data);
+      stats.converged = qp_ok && dmax < tolerance_ &&
+                        (alpha * step_max < tolerance_ || stats.kkt_residual < kkt_tolerance);
+      stats.linearise_us += us_since(t_phase);
+      break;
+    }
     if (qp_ok && alpha * step_max < tolerance_ && dmax < tolerance_) {
       stats.converged = true;
       break;
@@ -440,14 +477,19 @@ SolveStats RiccatiSolver::solve(const ProblemData& data) {
     // after a full step of a settled QP, with the defects below tolerance, a projected Lagrangian
     // input gradient below kkt_tolerance means that the next QP step would be below tolerance (see
     // kkt_tolerance), so the iteration that would only confirm convergence is skipped.
+    t_phase = Clock::now();
     linearise(data, true);
     if (qp_ok && alpha == 1.0 && dmax < tolerance_) {
       const double kkt = kkt_residual(data);
+      stats.kkt_residual = kkt;
       if (kkt < kkt_tolerance) {
+        stats.linearise_us += us_since(t_phase);
         stats.converged = true;
         break;
       }
     }
+    stats.kkt_residual = std::numeric_limits<double>::quiet_NaN();  // stale after the next step
+    stats.linearise_us += us_since(t_phase);
   }
 
   stats.cost = cost;

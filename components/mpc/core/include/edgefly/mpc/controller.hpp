@@ -29,6 +29,7 @@ struct Result {
   double delay_compensation_s = 0.0; // [s] how far the measured state was predicted ahead
   int reference_steps_held = 0;      // horizon points past the end of the preview (last sample held)
   const char* safe_plan_reason = ""; // why status is kSafePlan (static text), "" otherwise
+  SolveStats solve_stats;            // the optimiser's own account of the solve (where the time went)
 };
 
 class Controller {

@@ -58,7 +58,11 @@ struct Params {
   double max_delay_s = 0.3;        // larger measured delays are clamped (and the plan is still sent)
 
   // ---- solver options
-  int max_iterations = 10;   // riccati: SQP iterations; ceres: LM iterations per Solve
+  // riccati: "sqp" iterates to `tolerance` (at most max_iterations SQP iterations per sample);
+  // "rti" (real-time iteration) takes exactly one SQP iteration per sample from the shifted warm
+  // start and reports the KKT residual of the plan it returns (docs/mpc.md, "Real-time iteration").
+  std::string scheme = "rti";
+  int max_iterations = 10;   // riccati sqp: SQP iterations; ceres: LM iterations per Solve
   double tolerance = 1e-5;   // riccati: max |step| and max |defect| for convergence
   int qp_max_iterations = 20;  // riccati: active-set (PDAS) iterations per QP
   int ceres_outer_iterations = 4;    // augmented-Lagrangian multiplier updates (one Solve each)

@@ -7,6 +7,10 @@
 // Converged when a step and the defects are below tolerance, or, after a full step of a settled QP
 // with the defects below tolerance, when the KKT residual at the new iterate (kkt_residual) is below
 // tolerance * min(2 q_u): that skips the iteration that would only confirm convergence.
+// Scheme "rti" (real-time iteration): exactly one such SQP iteration per solve from the shifted warm
+// start; the iterate is then linearised once more and its KKT residual reported (SolveStats), and the
+// solve counts as converged only when that residual and the defects pass the test above. A cold start
+// (the hover seed: first solve, after reset()) is iterated to tolerance, as in "sqp".
 #pragma once
 
 #include <edgefly/mpc/solver.hpp>
@@ -28,10 +32,12 @@ class RiccatiSolver final : public Solver {
   const std::vector<StateVec>& states() const override { return x_; }
   const char* name() const override { return "riccati"; }
 
-  /// Overrides the iteration limit and tolerance (e.g. for a fully converged reference solve).
+  /// Overrides the iteration limit and tolerance and iterates to it (scheme sqp, whatever params
+  /// said), e.g. for a fully converged reference solve.
   void set_limits(int max_iterations, double tolerance) {
     max_iterations_ = max_iterations;
     tolerance_ = tolerance;
+    rti_ = false;
   }
   /// Active bound of input i at step k after the last solve: -1 lower, 0 free, +1 upper.
   int active(int k, int i) const { return active_[static_cast<std::size_t>(k)][static_cast<std::size_t>(i)]; }
@@ -78,6 +84,7 @@ class RiccatiSolver final : public Solver {
   int max_iterations_;
   double tolerance_;
   int qp_max_iterations_;
+  bool rti_;  // scheme rti: one SQP iteration per solve, then the KKT residual of the result
   bool seed_hover_ = true;
   std::vector<StateVec> x_, x_try_;
   std::vector<InputVec> u_, u_try_;

@@ -5,6 +5,7 @@
 #include <edgefly/mpc/params.hpp>
 #include <edgefly/mpc/problem.hpp>
 
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -17,6 +18,18 @@ struct SolveStats {
   double cost = 0.0;        // Eq. 2 cost of the returned plan
   double max_defect = 0.0;  // max |F(x_k, u_k) - x_{k+1}| of the returned trajectory
   int qp_iterations = 0;    // riccati: active-set iterations (Riccati passes) in total
+  bool cold_start = false;  // riccati: solved from the hover seed (first solve, after reset()), not a warm start
+  // ---- riccati: where the time goes (counts over the whole solve, wall time of each phase)
+  int qp_solves = 0;                // QPs solved: one per SQP iteration plus the Gauss-Newton re-solves
+  int gauss_newton_resolves = 0;    // QPs re-solved with the Gauss-Newton Hessian (indefinite / no descent)
+  int qp_unsettled = 0;             // QPs whose active set did not settle within qp_max_iterations
+  int line_search_backtracks = 0;   // step halvings of the line search, all iterations
+  double linearise_us = 0.0;        // [us] linearisations (+ KKT tests)
+  double qp_us = 0.0;               // [us] Riccati passes and active-set updates
+  double line_search_us = 0.0;      // [us] trial-point evaluations and the merit
+  // riccati: KKT residual (largest projected Lagrangian input gradient, kkt_residual()) of the returned
+  // plan at the linearisation it ends with; NaN when the solve ended without computing it.
+  double kkt_residual = std::numeric_limits<double>::quiet_NaN();
 };
 
 class Solver {
