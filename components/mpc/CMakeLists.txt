@@ -21,7 +21,12 @@ set_target_properties(edgefly_mpc_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 install(TARGETS edgefly_mpc_core ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY core/include/edgefly DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
-if(EDGEFLY_BUILD_BENCHMARKS)
+# The benchmark's realistic plant and references come from the state_publisher and
+# reference_generator cores, its config reader from tools (edgefly::identify_core), its statistics
+# from the recorder core.
+if(EDGEFLY_BUILD_BENCHMARKS AND "state_publisher" IN_LIST EDGEFLY_COMPONENTS
+   AND "reference_generator" IN_LIST EDGEFLY_COMPONENTS AND "tools" IN_LIST EDGEFLY_COMPONENTS
+   AND "recorder" IN_LIST EDGEFLY_COMPONENTS)
   add_subdirectory(bench)
 endif()
 # The node needs the DDS plumbing of edgefly::common (absent in core-only builds).
