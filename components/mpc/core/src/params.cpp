@@ -21,8 +21,10 @@ void bind(params::Table& t, Params& p) {
   t.add("dt_s", &p.dt_s, "[s] discretisation step of the model (forward Euler) and of the plan", 1e-3, 0.1);
   t.add("solver", &p.solver, "optimiser backend", {"riccati", "ceres"});
 
-  t.add("model.drag_coefficients_1ps", &p.drag_coefficients_1ps, "[1/s] linear drag Ax, Ay, Az (world frame)", 3,
-        0.0, 5.0);
+  t.add("model.drag_coefficients_1ps", &p.drag_coefficients_1ps,
+        "[1/s] linear drag Ax, Ay, Az (world frame); the default is generic, the shipped Firefly's identified "
+        "model is in bringup/uav1/mpc.yaml (edgefly-identify, docs/identify.md)",
+        3, 0.0, 5.0);
   t.add("model.roll_gain", &p.roll_gain, "K_phi: steady-state roll per roll reference", 0.2, 5.0);
   t.add("model.pitch_gain", &p.pitch_gain, "K_theta: steady-state pitch per pitch reference", 0.2, 5.0);
   t.add("model.roll_time_constant_s", &p.roll_time_constant_s, "[s] tau_phi of the closed attitude loop", 0.01,
@@ -56,8 +58,12 @@ void bind(params::Table& t, Params& p) {
         "predict the measured state forward by the loop delay with the inputs already sent");
   t.add("delay.max_s", &p.max_delay_s, "[s] largest delay compensated (larger ones are clamped)", 0.0, 2.0);
 
+  t.add("solver_options.scheme", &p.scheme,
+        "riccati: sqp = SQP iterations until tolerance (at most max_iterations); rti = real-time iteration, "
+        "one SQP iteration per sample from the shifted warm start, KKT residual reported",
+        {"sqp", "rti"});
   t.add("solver_options.max_iterations", &p.max_iterations,
-        "riccati: SQP iterations per solve; ceres: LM iterations per Solve call", 1, 1000);
+        "riccati sqp: SQP iterations per solve (rti: always 1); ceres: LM iterations per Solve call", 1, 1000);
   t.add("solver_options.tolerance", &p.tolerance, "riccati convergence: max |SQP step| and max |dynamics defect|",
         1e-14, 1.0);
   t.add("solver_options.qp_max_iterations", &p.qp_max_iterations,

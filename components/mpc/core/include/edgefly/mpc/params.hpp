@@ -22,13 +22,15 @@ struct Params {
   std::string solver = "riccati";  // "riccati" | "ceres"
 
   // ---- model (Eq. 1, drag acting as -diag(A) v)
-  // Linear drag of the Firefly in rotors_simulator is small; 0.01 1/s keeps the model honest at
-  // the 1-2 m/s of our trajectories (identify it from flight data later).
+  // Generic defaults, not any vehicle's: an almost drag-free multirotor with an ideal first-order
+  // attitude loop. The shipped vehicle's identified model (the simulated Firefly: A = 0.187 1/s in x
+  // and y, 18x this default) is in bringup/uav1/mpc.yaml, the config every launch file, the compose
+  // file and the image use; identify another vehicle with edgefly-identify (docs/identify.md).
   std::vector<double> drag_coefficients_1ps{0.01, 0.01, 0.0};
   double roll_gain = 1.0;             // K_phi: steady-state roll / roll reference
   double pitch_gain = 1.0;            // K_theta
-  double roll_time_constant_s = 0.1;  // tau_phi: the simulator's attitude loop is tuned to ~0.1 s
-  double pitch_time_constant_s = 0.1; // tau_theta
+  double roll_time_constant_s = 0.1;  // tau_phi [s] of the closed attitude loop
+  double pitch_time_constant_s = 0.1; // tau_theta [s]
   double thrust_scale = 1.0;          // actual acceleration / commanded mass-normalised thrust
 
   // ---- weights of Eq. 2 (diagonals; tuned for a 1 m step < 10% overshoot and the 2 m circle)
@@ -56,7 +58,12 @@ struct Params {
   double max_delay_s = 0.3;        // larger measured delays are clamped (and the plan is still sent)
 
   // ---- solver options
-  int max_iterations = 10;   // riccati: SQP iterations; ceres: LM iterations per Solve
+  // riccati: "sqp" iterates to `tolerance` (at most max_iterations SQP iterations per sample);
+  // "rti" (real-time iteration) takes exactly one SQP iteration per sample from the shifted warm
+  // start and reports the KKT residual of the plan it returns (docs/mpc.md, "Real-time iteration").
+  // sqp stays the default until rti has been flown in the closed-loop tests (so far: benchmark only).
+  std::string scheme = "sqp";
+  int max_iterations = 10;   // riccati sqp: SQP iterations; ceres: LM iterations per Solve
   double tolerance = 1e-5;   // riccati: max |step| and max |defect| for convergence
   int qp_max_iterations = 20;  // riccati: active-set (PDAS) iterations per QP
   int ceres_outer_iterations = 4;    // augmented-Lagrangian multiplier updates (one Solve each)
