@@ -55,3 +55,43 @@ target_link_libraries(edgefly_msgs PUBLIC fastrtps fastcdr)
 # Generated code is not ours to lint.
 target_compile_options(edgefly_msgs PRIVATE -w)
 install(TARGETS edgefly_msgs LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+
+# The names that exist on the wire (relay states, command status), read from the IDL constants at
+# configure time into one DDS-free header: the IDL is their one definition, for C++ (this header,
+# edgefly::wire_names) and for Python (test/tools/wire_names.py parses the same lines).
+set(names_root ${CMAKE_CURRENT_BINARY_DIR}/names)
+function(edgefly_wire_names idl prefix names_var legend_var count_var)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${idl})
+  file(STRINGS ${idl} lines REGEX "const octet ${prefix}[A-Z_]+ = [0-9]+;")
+  set(names "")
+  set(legend "")
+  set(n 0)
+  foreach(line IN LISTS lines)
+    string(REGEX REPLACE ".*const octet ${prefix}([A-Z_]+) = ([0-9]+);.*" "\\1;\\2" pair "${line}")
+    list(GET pair 0 name)
+    list(GET pair 1 value)
+    if(NOT value EQUAL n)
+      message(FATAL_ERROR "${idl}: ${prefix}${name} = ${value}: number these constants 0, 1, 2, ... in order "
+                          "(expected ${n}); the generated name tables are indexed by value")
+    endif()
+    list(APPEND names "\"${name}\"")
+    string(APPEND legend " ${n} ${name}")
+    math(EXPR n "${n} + 1")
+  endforeach()
+  if(n EQUAL 0)
+    message(FATAL_ERROR "${idl}: no 'const octet ${prefix}NAME = N;' lines found")
+  endif()
+  list(JOIN names ", " names)
+  string(STRIP "${legend}" legend)
+  set(${names_var} "${names}" PARENT_SCOPE)
+  set(${legend_var} "${legend}" PARENT_SCOPE)
+  set(${count_var} ${n} PARENT_SCOPE)
+endfunction()
+edgefly_wire_names(${CMAKE_CURRENT_SOURCE_DIR}/edgefly/msg/RelayStatus.idl STATE_
+  RELAY_STATE_NAMES RELAY_STATE_LEGEND RELAY_STATE_COUNT)
+edgefly_wire_names(${CMAKE_CURRENT_SOURCE_DIR}/edgefly/msg/MpcCommand.idl STATUS_
+  COMMAND_STATUS_NAMES COMMAND_STATUS_LEGEND COMMAND_STATUS_COUNT)
+configure_file(wire_names.hpp.in ${names_root}/edgefly/wire_names.hpp @ONLY)
+add_library(edgefly_wire_names INTERFACE)
+add_library(edgefly::wire_names ALIAS edgefly_wire_names)
+target_include_directories(edgefly_wire_names INTERFACE $<BUILD_INTERFACE:${names_root}>)

@@ -1,30 +1,29 @@
 # fleet: many vehicles per process, for one small edge box (and shards of a larger fleet on Kubernetes).
 #   edgefly_fleet_core   layout (namespaces, altitudes, phases), deadline accounting, EDF run queue,
 #                        thread placement/priority: std/Eigen/POSIX, no DDS (unit-tested)
-#   edgefly-mpc-fleet    N controllers (mpc core) in one edge process, one DDS participant
-#   edgefly-fleet-sim    N vehicles + relays + references (their cores) in one robot-side process
+#   edgefly-mpc-fleet    N vehicles' mpc::MpcCycle (edgefly-mpc's own per-cycle path) in one edge
+#                        process, one DDS participant
+#   edgefly-fleet-sim    N vehicles (VehicleSim: vehicle core + relay::RelayCycle, edgefly-command-relay's
+#                        own per-cycle path, + reference core) in one robot-side process
 # The benchmark (bench/fleet_bench.py) and the launch generator (scripts/fleet-launch) drive them.
-add_library(edgefly_fleet_core STATIC
-  core/src/layout.cpp
-  core/src/deadline_monitor.cpp
-  core/src/ready_queue.cpp
-  core/src/scheduling.cpp
-  core/src/rtt_filter.cpp)
-add_library(edgefly::fleet_core ALIAS edgefly_fleet_core)
-target_include_directories(edgefly_fleet_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/core/include>)
-target_link_libraries(edgefly_fleet_core PUBLIC edgefly::types edgefly::params Threads::Threads PRIVATE edgefly_warnings)
-install(TARGETS edgefly_fleet_core ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+edgefly_library(fleet_core INCLUDE core/include
+  SOURCES core/src/layout.cpp core/src/deadline_monitor.cpp core/src/ready_queue.cpp core/src/scheduling.cpp
+  PUBLIC edgefly::types edgefly::params Threads::Threads)
 
 # The executables reuse the other components' cores: only when those are part of this build.
-if(TARGET edgefly::common AND TARGET edgefly::mpc_convert AND TARGET edgefly::relay_core AND
+if(TARGET edgefly::common AND TARGET edgefly::mpc_cycle AND TARGET edgefly::relay_cycle AND
    TARGET edgefly::reference_core AND TARGET edgefly::vehicle_core AND TARGET edgefly::recorder_core)
   add_executable(edgefly-mpc-fleet src/mpc_fleet_main.cpp src/mpc_fleet.cpp)
-  target_link_libraries(edgefly-mpc-fleet PRIVATE edgefly::fleet_core edgefly::common edgefly::mpc_core
-    edgefly::mpc_convert edgefly::recorder_core nlohmann_json::nlohmann_json edgefly_warnings)
+  target_link_libraries(edgefly-mpc-fleet PRIVATE edgefly::fleet_core edgefly::common edgefly::mpc_cycle
+    edgefly::recorder_core nlohmann_json::nlohmann_json edgefly_warnings)
+
+  # One simulated vehicle without DDS (the fleet simulator's per-vehicle cycle; unit-tested).
+  edgefly_library(fleet_vehicle_sim INCLUDE src SOURCES src/vehicle_sim.cpp
+    PUBLIC edgefly::fleet_core edgefly::common edgefly::vehicle_core edgefly::relay_cycle edgefly::reference_core)
 
   add_executable(edgefly-fleet-sim src/fleet_sim_main.cpp src/fleet_sim.cpp)
-  target_link_libraries(edgefly-fleet-sim PRIVATE edgefly::fleet_core edgefly::common edgefly::vehicle_core
-    edgefly::relay_core edgefly::relay_convert edgefly::reference_core edgefly::recorder_core nlohmann_json::nlohmann_json edgefly_warnings)
+  target_link_libraries(edgefly-fleet-sim PRIVATE edgefly::fleet_vehicle_sim edgefly::recorder_core
+    nlohmann_json::nlohmann_json edgefly_warnings)
 
   set_target_properties(edgefly-mpc-fleet edgefly-fleet-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
   install(TARGETS edgefly-mpc-fleet edgefly-fleet-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,5 +1,5 @@
 # edgefly MPC: the core library (model, Eq. 2 problem, riccati and ceres backends, controller,
-# --solve-once) and its benchmark. The DDS node lives in node/ (added by the lead).
+# --solve-once, the input gate and what a solve sends) and its benchmark. The DDS node lives in node/ (added by the lead).
 add_library(edgefly_mpc_core STATIC
   core/src/params.cpp
   core/src/problem.cpp
@@ -7,7 +7,10 @@ add_library(edgefly_mpc_core STATIC
   core/src/ceres_solver.cpp
   core/src/solver.cpp
   core/src/controller.cpp
-  core/src/solve_once.cpp)
+  core/src/solve_once.cpp
+  core/src/rtt_filter.cpp
+  core/src/input_gate.cpp
+  core/src/command_output.cpp)
 add_library(edgefly::mpc_core ALIAS edgefly_mpc_core)
 target_include_directories(edgefly_mpc_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/core/include>

@@ -8,7 +8,8 @@ add_library(edgefly_vehicle_core STATIC
   core/src/command_validation.cpp
   core/src/attitude_controller.cpp
   core/src/vehicle.cpp
-  core/src/sim_params.cpp)
+  core/src/sim_params.cpp
+  core/src/vehicle_config.cpp)
 add_library(edgefly::vehicle_core ALIAS edgefly_vehicle_core)
 target_include_directories(edgefly_vehicle_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/core/include>)
 target_link_libraries(edgefly_vehicle_core

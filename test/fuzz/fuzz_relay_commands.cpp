@@ -80,7 +80,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   while (in.remaining_bytes() > 0) {
     switch (in.ConsumeIntegralInRange<int>(0, 3)) {
       case 0: {  // a command
-        relay::MpcCommand c;
+        edgefly::MpcCommand c;
         c.controller_id = in.ConsumeBool() ? "mpc-a" : (in.ConsumeBool() ? "mpc-b" : in.ConsumeRandomLengthString(8));
         c.seq = in.ConsumeIntegralInRange<std::uint64_t>(0, 40);
         c.odom_stamp_ns = pick_stamp(in, now);

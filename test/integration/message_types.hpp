@@ -103,12 +103,13 @@ struct Filler {
     fill(m.header()); m.controller_id("mpc-b"); m.backend("riccati"); m.seq(u()); m.status(1); m.iterations(3);
     m.cost(d()); m.solve_time_us(d()); m.max_defect(d()); m.delay_compensation_s(d()); m.horizon_steps(100);
     m.solves(u()); m.odom_rejected_nonfinite(u()); m.odom_rejected_stale(u()); m.odom_rejected_order(u());
+    m.odom_rejected_range(u()); m.odom_rejected_future(u());
     m.ref_rejected(u()); m.solver_failures(u());
   }
   void fill(edgefly::msg::RelayStatus& m) {
     fill(m.header()); m.state(3); m.active_controller("mpc-a"); m.state_changes(u()); m.controller_switches(u());
     m.accepted(u()); m.rejected_stale(u()); m.rejected_order(u()); m.rejected_nonfinite(u()); m.rejected_range(u());
-    m.rejected_coverage(u()); m.odom_rejected(u()); m.last_command_age_ms(d());
+    m.rejected_coverage(u()); m.odom_rejected(u()); m.last_command_rtt_ms(d());
   }
   void fill(edgefly::msg::LoopTiming& m) {
     fill(m.header()); m.controller_id("mpc-a"); m.seq(u()); m.t_ttre_ms(d()); m.t_exec_ms(d()); m.t_tter_ms(d());

@@ -1,10 +1,8 @@
-# The relay's IDL <-> core conversion, shared with the fleet simulator.
-add_library(edgefly_relay_convert STATIC convert.cpp)
-add_library(edgefly::relay_convert ALIAS edgefly_relay_convert)
-target_include_directories(edgefly_relay_convert PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(edgefly_relay_convert PUBLIC edgefly::common edgefly::relay_core PRIVATE edgefly_warnings)
+# The relay's per-cycle path at the message boundary (command in; attitude, status, timing out),
+# shared with the fleet simulator; generated message types, no DDS entities.
+edgefly_library(relay_cycle INCLUDE include SOURCES relay_cycle.cpp PUBLIC edgefly::convert edgefly::relay_core)
 
 add_executable(edgefly-command-relay main.cpp)
-target_link_libraries(edgefly-command-relay PRIVATE edgefly::common edgefly::relay_core edgefly::relay_convert edgefly_warnings)
+target_link_libraries(edgefly-command-relay PRIVATE edgefly::common edgefly::relay_core edgefly::relay_cycle edgefly_warnings)
 set_target_properties(edgefly-command-relay PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 install(TARGETS edgefly-command-relay RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

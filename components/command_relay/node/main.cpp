@@ -5,18 +5,11 @@
 // Hot standby (docs/resilience.md): with exclusive_ownership the command reader requests a DEADLINE,
 // so DDS hands ownership to the next-strongest replica when the playing one falls silent; the switch
 // shows in RelayStatus.controller_switches and in /metrics (edgefly_relay_active_controller).
-#include "edgefly/command_relay/convert.hpp"
-#include "edgefly/command_relay/relay.hpp"
+#include "edgefly/command_relay/relay_cycle.hpp"
 #include "edgefly/common/app.hpp"
 #include "edgefly/common/clock.hpp"
 #include "edgefly/common/convert.hpp"
-
-#include <edgefly/msg/LoopTimingPubSubTypes.h>
-#include <edgefly/msg/MpcCommandPubSubTypes.h>
-#include <edgefly/msg/RelayStatusPubSubTypes.h>
-#include <mav_msgs/msg/RollPitchYawrateThrustPubSubTypes.h>
-#include <nav_msgs/msg/OdometryPubSubTypes.h>
-#include <trajectory_msgs/msg/MultiDOFJointTrajectoryPubSubTypes.h>
+#include "edgefly/common/message_io.hpp"
 
 #include <array>
 #include <cmath>
@@ -54,7 +47,8 @@ struct Config {
 
 
 void run(app::Context& ctx, const Config& config) {
-  Relay relay(config.relay, host_id());
+  RelayCycle cycle(config.relay, host_id());  // the relay core and its message conversions
+  Relay& relay = cycle.relay();
   std::mutex mutex;
   auto& met = ctx.metrics();
   auto& m_accepted = met.counter("edgefly_relay_commands_accepted_total", "commands accepted");
@@ -63,7 +57,7 @@ void run(app::Context& ctx, const Config& config) {
     m_rejected[static_cast<std::size_t>(r)] =
         &met.counter("edgefly_relay_commands_rejected_total", "commands rejected",
                      std::string("reason=\"") + to_string(static_cast<RejectReason>(r)) + "\"");
-  auto& m_state = met.gauge("edgefly_relay_state", "0 WAIT 1 NOMINAL 2 COAST 3 FALLBACK 4 LAND 5 DISARMED");
+  auto& m_state = met.gauge("edgefly_relay_state", wire::kRelayStateLegend);
   auto& m_switches = met.gauge("edgefly_relay_controller_switches", "changes of the active controller (failovers)");
   auto& m_deadline_missed = met.counter("edgefly_relay_command_deadline_missed_total",
                                         "command DEADLINE missed (exclusive ownership: the owner fell silent)");
@@ -88,13 +82,9 @@ void run(app::Context& ctx, const Config& config) {
   app::RateLimitedLog reject_log{1.0};
 
   auto& p = ctx.participant();
-  dds::Writer<mav_msgs::msg::RollPitchYawrateThrust, mav_msgs::msg::RollPitchYawrateThrustPubSubType> out_writer(
-      p, ctx.topic("command/roll_pitch_yawrate_thrust"), dds::Qos::state());
-  dds::Writer<edgefly::msg::RelayStatus, edgefly::msg::RelayStatusPubSubType> status_writer(
-      p, ctx.topic("relay/status"), dds::Qos::status());
-  dds::Writer<edgefly::msg::LoopTiming, edgefly::msg::LoopTimingPubSubType> timing_writer(
-      p, ctx.topic("relay/loop_timing"), dds::Qos::stream(50));
-  edgefly::msg::LoopTiming timing_msg;
+  dds::AttitudeWriter out_writer(p, ctx.topic("command/roll_pitch_yawrate_thrust"), dds::Qos::state());
+  dds::RelayStatusWriter status_writer(p, ctx.topic("relay/status"), dds::Qos::status());
+  dds::LoopTimingWriter timing_writer(p, ctx.topic("relay/loop_timing"), dds::Qos::stream(50));
 
   // Best-effort, or reliable under hot standby: the same choice as the MPC's writer (a reliable
   // reader does not match a best-effort writer; the no-writer warning below names the key).
@@ -116,32 +106,29 @@ void run(app::Context& ctx, const Config& config) {
     m_writers_matched.set(matched);
     ctx.log().info("MPC command writers matched: {} (was {})", matched, was);
   };
-  dds::Reader<edgefly::msg::MpcCommand, edgefly::msg::MpcCommandPubSubType> cmd_reader(
+  dds::MpcCommandReader cmd_reader(
       p, ctx.topic("mpc/command"), cq, [&](const edgefly::msg::MpcCommand& m, const dds::SampleMeta&) {
         const TimeNs now = now_wall_ns();
-        const MpcCommand cmd = from_msg(m);
         std::lock_guard<std::mutex> lock(mutex);
-        const CommandResult r = relay.on_command(cmd, now);
+        const CommandResult& r = cycle.on_command(m, now);
         if (r.verdict.accepted()) {
           m_accepted.inc();
         } else {
           m_rejected[static_cast<std::size_t>(*r.verdict.reason)]->inc();
-          reject_log.warn(ctx.log(), "command {}#{} rejected: {} ({})", cmd.controller_id, cmd.seq,
-                          to_string(*r.verdict.reason), r.verdict.detail);
+          reject_log.warn(ctx.log(), "command {}#{} rejected: {} ({})", cycle.command().controller_id,
+                          cycle.command().seq, to_string(*r.verdict.reason), r.verdict.detail);
         }
-        if (r.timing) {
-          const auto& t = *r.timing;
-          m_rtt.observe(t.rtt_ms);
-          to_msg(t, now, timing_msg);
-          timing_writer.write(timing_msg);
+        if (r.timed) {
+          m_rtt.observe(r.timing.rtt_ms);
+          timing_writer.write(cycle.timing_msg());
         }
       },
       cmd_events);
-  dds::Reader<nav_msgs::msg::Odometry, nav_msgs::msg::OdometryPubSubType> odom_reader(
+  dds::OdometryReader odom_reader(
       p, ctx.topic("odometry"), dds::Qos::state(), [&](const nav_msgs::msg::Odometry& m, const dds::SampleMeta&) {
         OdometrySample s;
         bool ok = convert::from_msg(m, s);
-        if (ok && ((s.p_W.array().abs() > config.odom_max_position_m).any() || s.v_W.norm() > config.odom_max_speed_mps)) {
+        if (ok && !odometry_plausible(s, config.odom_max_position_m, config.odom_max_speed_mps)) {
           m_odom_range.inc();
           ok = false;  // finite but implausible: handed on as non-finite so the relay counts it
         }
@@ -150,14 +137,14 @@ void run(app::Context& ctx, const Config& config) {
         else relay.on_odometry(OdometrySample{s.stamp_ns, Eigen::Vector3d::Constant(NAN), s.v_W, s.q_W_B, s.w_B},
                                now_wall_ns());  // counted as rejected by the relay
       });
-  dds::Reader<trajectory_msgs::msg::MultiDOFJointTrajectory, trajectory_msgs::msg::MultiDOFJointTrajectoryPubSubType>
-      ref_reader(p, ctx.topic("reference"), dds::Qos::state(),
-                 [&](const trajectory_msgs::msg::MultiDOFJointTrajectory& m, const dds::SampleMeta&) {
-                   ReferencePreview pv;
-                   if (!convert::from_msg(m, pv)) return;
-                   std::lock_guard<std::mutex> lock(mutex);
-                   relay.on_reference_point(pv.samples.front().p_W, pv.samples.front().yaw_rad);
-                 });
+  ReferencePreview preview;  // the reference listener's scratch, reused (no allocation per message)
+  preview.samples.reserve(1024);
+  dds::ReferenceReader ref_reader(p, ctx.topic("reference"), dds::Qos::state(),
+                                  [&](const trajectory_msgs::msg::MultiDOFJointTrajectory& m, const dds::SampleMeta&) {
+                                    if (!convert::from_msg(m, preview)) return;
+                                    std::lock_guard<std::mutex> lock(mutex);
+                                    relay.on_reference_point(preview.samples.front().p_W, preview.samples.front().yaw_rad);
+                                  });
   ctx.serve_http([&] {
     std::lock_guard<std::mutex> lock(mutex);
     return metrics::Health{true, to_string(relay.state())};
@@ -167,8 +154,6 @@ void run(app::Context& ctx, const Config& config) {
 
   RateLoop loop(config.rate_hz);
   const int status_every = std::max(1, static_cast<int>(config.rate_hz / config.status_rate_hz));
-  mav_msgs::msg::RollPitchYawrateThrust out;
-  edgefly::msg::RelayStatus status;
   RelayState last_state = RelayState::kWait;
   std::string last_controller;
   TimeNs unmatched_since_ns = now_mono_ns();
@@ -176,10 +161,9 @@ void run(app::Context& ctx, const Config& config) {
   for (long tick = 0; !ctx.shutdown_requested(); ++tick) {
     loop.wait();
     const TimeNs now = now_wall_ns();
-    AttitudeThrustCommand cmd;
     {
       std::lock_guard<std::mutex> lock(mutex);
-      cmd = relay.tick(now);
+      cycle.tick(now);
       if (relay.state() != last_state) {
         ctx.log().info("state {} -> {}{}", to_string(last_state), to_string(relay.state()),
                        relay.active_controller_id().empty() ? "" : " (controller " + relay.active_controller_id() + ")");
@@ -195,26 +179,9 @@ void run(app::Context& ctx, const Config& config) {
       m_state.set(static_cast<double>(relay.state()));
       m_switches.set(static_cast<double>(relay.controller_switches()));
       m_odom_rejected.set(static_cast<double>(relay.counters().odom_rejected));
-      if (tick % status_every == 0) {
-        const auto& c = relay.counters();
-        status.header().stamp(convert::to_msg_time(now));
-        status.state(static_cast<std::uint8_t>(relay.state()));
-        status.active_controller(relay.active_controller_id());
-        status.state_changes(relay.state_changes());
-        status.controller_switches(relay.controller_switches());
-        status.accepted(c.accepted);
-        status.rejected_stale(c.rejected_by(RejectReason::kStale));
-        status.rejected_order(c.rejected_by(RejectReason::kOrder));
-        status.rejected_nonfinite(c.rejected_by(RejectReason::kNonFinite));
-        status.rejected_range(c.rejected_by(RejectReason::kRange));
-        status.rejected_coverage(c.rejected_by(RejectReason::kCoverage));
-        status.odom_rejected(c.odom_rejected);
-        status.last_command_age_ms(relay.last_command_age_ms());
-        status_writer.write(status);
-      }
+      if (tick % status_every == 0) status_writer.write(cycle.status(now));
     }
-    convert::to_msg(cmd, out);
-    out_writer.write(out);
+    out_writer.write(cycle.attitude_msg());  // only this thread writes it (tick)
     // A QoS mismatch (DEADLINE, ownership kind, reliability) fails silently in DDS: say so once.
     const int writers = cmd_reader.matched();
     if (writers > 0) {

@@ -44,8 +44,9 @@ Context::Context(const Identity& id, const CommonOptions& options)
   log_ = spdlog::stderr_color_mt(id.role);
   log_->set_pattern("%H:%M:%S.%e %^%l%$ [%n] %v");
   log_->set_level(spdlog::level::from_str(options.log_level));
-  registry_ = std::make_unique<metrics::Registry>(
-      std::vector<std::pair<std::string, std::string>>{{"vehicle", options.ns}, {"component", id.role}});
+  std::vector<std::pair<std::string, std::string>> labels{{"vehicle", options.ns}, {"component", id.role}};
+  if (id.multi_vehicle) labels.erase(labels.begin());
+  registry_ = std::make_unique<metrics::Registry>(std::move(labels));
   if (options.duration_s > 0) {
     const auto deadline = start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                        std::chrono::duration<double>(options.duration_s));

@@ -1,8 +1,26 @@
+// The wire contract of every message (see convert.hpp).
 #include "edgefly/common/convert.hpp"
 
 #include <cmath>
 
 namespace edgefly::convert {
+
+// The enums that travel as octets carry the IDL constants' values (the names come from the same
+// constants: wire_names.hpp). A renumbering in the IDL fails here, at compile time.
+namespace rs = edgefly::msg::RelayStatus_Constants;
+static_assert(static_cast<std::uint8_t>(RelayState::kWait) == rs::STATE_WAIT);
+static_assert(static_cast<std::uint8_t>(RelayState::kNominal) == rs::STATE_NOMINAL);
+static_assert(static_cast<std::uint8_t>(RelayState::kCoast) == rs::STATE_COAST);
+static_assert(static_cast<std::uint8_t>(RelayState::kFallback) == rs::STATE_FALLBACK);
+static_assert(static_cast<std::uint8_t>(RelayState::kLand) == rs::STATE_LAND);
+static_assert(static_cast<std::uint8_t>(RelayState::kDisarmed) == rs::STATE_DISARMED);
+static_assert(wire::kRelayStateCount == rs::STATE_DISARMED + 1);
+namespace cs = edgefly::msg::MpcCommand_Constants;
+static_assert(static_cast<std::uint8_t>(CommandStatus::kOk) == cs::STATUS_OK);
+static_assert(static_cast<std::uint8_t>(CommandStatus::kMaxIterations) == cs::STATUS_MAX_ITERATIONS);
+static_assert(static_cast<std::uint8_t>(CommandStatus::kSafePlan) == cs::STATUS_SAFE_PLAN);
+static_assert(wire::kCommandStatusCount == cs::STATUS_SAFE_PLAN + 1);
+
 namespace {
 bool finite(double v) { return std::isfinite(v); }
 Eigen::Quaterniond yaw_quat(double yaw) { return Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())); }
@@ -90,7 +108,8 @@ bool from_msg(const mav_msgs::msg::RollPitchYawrateThrust& in, AttitudeThrustCom
 void to_msg(const ReferencePreview& in, const std::string& frame_id, trajectory_msgs::msg::MultiDOFJointTrajectory& out) {
   out.header().stamp(to_msg_time(in.stamp_ns));
   out.header().frame_id(frame_id);
-  out.joint_names({"base_link"});
+  // Set once: assigning a fresh vector of strings would allocate on every message.
+  if (out.joint_names().size() != 1 || out.joint_names()[0] != "base_link") out.joint_names({"base_link"});
   auto& points = out.points();
   points.resize(in.samples.size());
   for (std::size_t i = 0; i < in.samples.size(); ++i) {
@@ -171,6 +190,176 @@ void to_msg(const ReferenceSample& in, const std::string& frame_id, geometry_msg
   out.pose().orientation().y(q.y());
   out.pose().orientation().z(q.z());
   out.pose().orientation().w(q.w());
+}
+
+bool from_msg(const geometry_msgs::msg::PoseStamped& in, ReferenceSample& out) {
+  const auto& p = in.pose().position();
+  const auto& q = in.pose().orientation();
+  out = ReferenceSample{};
+  out.t_ns = from_msg_time(in.header().stamp());
+  out.p_W = {p.x(), p.y(), p.z()};
+  out.yaw_rad = quat_yaw(q);
+  const double norm = std::sqrt(q.w() * q.w() + q.x() * q.x() + q.y() * q.y() + q.z() * q.z());
+  return out.p_W.allFinite() && finite(out.yaw_rad) && std::fabs(norm - 1.0) <= 1e-3;
+}
+
+void to_msg(const PlanStep& in, edgefly::msg::PlanInput& out) {
+  out.thrust_mps2(in.thrust_mps2);
+  out.roll_rad(in.roll_rad);
+  out.pitch_rad(in.pitch_rad);
+  out.yaw_rate_rad_s(in.yaw_rate_rad_s);
+}
+
+void from_msg(const edgefly::msg::PlanInput& in, PlanStep& out) {
+  out = {in.thrust_mps2(), in.roll_rad(), in.pitch_rad(), in.yaw_rate_rad_s()};
+}
+
+void to_msg(const MpcCommand& in, edgefly::msg::MpcCommand& out) {
+  out.header().frame_id("world");
+  out.seq(in.seq);
+  out.controller_id(in.controller_id);
+  out.edge_host_id(in.edge_host_id);
+  out.odom_stamp(to_msg_time(in.odom_stamp_ns));
+  out.odom_receive_stamp(to_msg_time(in.odom_receive_ns));
+  out.solve_start_stamp(to_msg_time(in.solve_start_ns));
+  out.solve_end_stamp(to_msg_time(in.solve_end_ns));
+  set_send_stamp(in.send_ns, out);
+  out.plan_start_stamp(to_msg_time(in.plan_start_ns));
+  out.dt_s(in.dt_s);
+  out.delay_compensation_s(in.delay_compensation_s);
+  auto& plan = out.plan();
+  plan.resize(in.plan.size());  // capacity kept: no allocation once the plan length is reached
+  for (std::size_t k = 0; k < in.plan.size(); ++k) to_msg(in.plan[k], plan[k]);
+  out.status(in.status);
+  out.iterations(in.iterations);
+  out.cost(in.cost);
+}
+
+void set_send_stamp(TimeNs send_ns, edgefly::msg::MpcCommand& out) {
+  out.send_stamp(to_msg_time(send_ns));
+  out.header().stamp(out.send_stamp());
+}
+
+void from_msg(const edgefly::msg::MpcCommand& in, MpcCommand& out) {
+  out.controller_id = in.controller_id();  // capacity kept
+  out.seq = in.seq();
+  out.edge_host_id = in.edge_host_id();
+  out.odom_stamp_ns = from_msg_time(in.odom_stamp());
+  out.odom_receive_ns = from_msg_time(in.odom_receive_stamp());
+  out.solve_start_ns = from_msg_time(in.solve_start_stamp());
+  out.solve_end_ns = from_msg_time(in.solve_end_stamp());
+  out.send_ns = from_msg_time(in.send_stamp());
+  out.plan_start_ns = from_msg_time(in.plan_start_stamp());
+  out.dt_s = in.dt_s();
+  out.delay_compensation_s = in.delay_compensation_s();
+  out.plan.resize(in.plan().size());  // capacity kept (the relay reserves validation.max_plan_steps)
+  for (std::size_t k = 0; k < in.plan().size(); ++k) from_msg(in.plan()[k], out.plan[k]);
+  out.status = in.status();
+  out.iterations = in.iterations();
+  out.cost = in.cost();
+}
+
+void to_msg(const MpcDiagnosticsSample& in, edgefly::msg::MpcDiagnostics& out) {
+  out.header().stamp(to_msg_time(in.stamp_ns));
+  out.controller_id(in.controller_id);
+  out.backend(in.backend);
+  out.seq(in.seq);
+  out.status(in.status);
+  out.iterations(in.iterations);
+  out.cost(in.cost);
+  out.solve_time_us(in.solve_time_us);
+  out.max_defect(in.max_defect);
+  out.delay_compensation_s(in.delay_compensation_s);
+  out.horizon_steps(in.horizon_steps);
+  out.solves(in.solves);
+  out.odom_rejected_nonfinite(in.odom_rejected.nonfinite);
+  out.odom_rejected_stale(in.odom_rejected.stale);
+  out.odom_rejected_order(in.odom_rejected.order);
+  out.odom_rejected_range(in.odom_rejected.range);
+  out.odom_rejected_future(in.odom_rejected.future);
+  out.ref_rejected(in.ref_rejected);
+  out.solver_failures(in.solver_failures);
+}
+
+void from_msg(const edgefly::msg::MpcDiagnostics& in, MpcDiagnosticsSample& out) {
+  out.stamp_ns = from_msg_time(in.header().stamp());
+  out.controller_id = in.controller_id();
+  out.backend = in.backend();
+  out.seq = in.seq();
+  out.status = in.status();
+  out.iterations = in.iterations();
+  out.cost = in.cost();
+  out.solve_time_us = in.solve_time_us();
+  out.max_defect = in.max_defect();
+  out.delay_compensation_s = in.delay_compensation_s();
+  out.horizon_steps = in.horizon_steps();
+  out.solves = in.solves();
+  out.odom_rejected.nonfinite = in.odom_rejected_nonfinite();
+  out.odom_rejected.stale = in.odom_rejected_stale();
+  out.odom_rejected.order = in.odom_rejected_order();
+  out.odom_rejected.range = in.odom_rejected_range();
+  out.odom_rejected.future = in.odom_rejected_future();
+  out.ref_rejected = in.ref_rejected();
+  out.solver_failures = in.solver_failures();
+}
+
+void to_msg(const LoopTimingSample& in, edgefly::msg::LoopTiming& out) {
+  out.header().stamp(to_msg_time(in.stamp_ns));
+  out.controller_id(in.controller_id);
+  out.seq(in.seq);
+  out.t_ttre_ms(in.t_ttre_ms);
+  out.t_exec_ms(in.t_exec_ms);
+  out.t_tter_ms(in.t_tter_ms);
+  out.rtt_ms(in.rtt_ms);
+  out.solve_ms(in.solve_ms);
+  out.clock_offset_ms(in.clock_offset_ms);
+  out.offset_exact(in.offset_exact);
+}
+
+void from_msg(const edgefly::msg::LoopTiming& in, LoopTimingSample& out) {
+  out.stamp_ns = from_msg_time(in.header().stamp());
+  out.controller_id = in.controller_id();
+  out.seq = in.seq();
+  out.t_ttre_ms = in.t_ttre_ms();
+  out.t_exec_ms = in.t_exec_ms();
+  out.t_tter_ms = in.t_tter_ms();
+  out.rtt_ms = in.rtt_ms();
+  out.solve_ms = in.solve_ms();
+  out.clock_offset_ms = in.clock_offset_ms();
+  out.offset_exact = in.offset_exact();
+}
+
+void to_msg(const RelayStatusSample& in, edgefly::msg::RelayStatus& out) {
+  out.header().stamp(to_msg_time(in.stamp_ns));
+  out.state(static_cast<std::uint8_t>(in.state));
+  out.active_controller(in.active_controller);
+  out.state_changes(in.state_changes);
+  out.controller_switches(in.controller_switches);
+  out.accepted(in.accepted);
+  out.rejected_stale(in.rejected_stale);
+  out.rejected_order(in.rejected_order);
+  out.rejected_nonfinite(in.rejected_nonfinite);
+  out.rejected_range(in.rejected_range);
+  out.rejected_coverage(in.rejected_coverage);
+  out.odom_rejected(in.odom_rejected);
+  out.last_command_rtt_ms(in.last_command_rtt_ms);
+}
+
+bool from_msg(const edgefly::msg::RelayStatus& in, RelayStatusSample& out) {
+  out.stamp_ns = from_msg_time(in.header().stamp());
+  out.state = static_cast<RelayState>(in.state());
+  out.active_controller = in.active_controller();
+  out.state_changes = in.state_changes();
+  out.controller_switches = in.controller_switches();
+  out.accepted = in.accepted();
+  out.rejected_stale = in.rejected_stale();
+  out.rejected_order = in.rejected_order();
+  out.rejected_nonfinite = in.rejected_nonfinite();
+  out.rejected_range = in.rejected_range();
+  out.rejected_coverage = in.rejected_coverage();
+  out.odom_rejected = in.odom_rejected();
+  out.last_command_rtt_ms = in.last_command_rtt_ms();
+  return in.state() < wire::kRelayStateCount;
 }
 
 }  // namespace edgefly::convert

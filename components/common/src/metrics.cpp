@@ -82,16 +82,22 @@ Histogram& Registry::histogram(const std::string& name, const std::string& help,
 std::string Registry::render() const {
   std::lock_guard<std::mutex> lock(mutex_);
   std::ostringstream o;
-  std::string last;
-  for (const auto& ep : entries_) {
-    const Entry& e = *ep;
-    if (e.name != last) {
-      o << "# HELP " << e.name << " " << e.help << "\n# TYPE " << e.name << " " << e.type << "\n";
-      last = e.name;
+  // One HELP/TYPE block per name with all its series, in the order names first appear: a process
+  // that registers per vehicle (the fleets) interleaves families, and the text format allows each
+  // name's block once.
+  std::vector<bool> done(entries_.size(), false);
+  for (std::size_t i = 0; i < entries_.size(); ++i) {
+    if (done[i]) continue;
+    const Entry& first = *entries_[i];
+    o << "# HELP " << first.name << " " << first.help << "\n# TYPE " << first.name << " " << first.type << "\n";
+    for (std::size_t j = i; j < entries_.size(); ++j) {
+      const Entry& e = *entries_[j];
+      if (done[j] || e.name != first.name) continue;
+      done[j] = true;
+      if (e.counter) o << e.name << "{" << e.labels << "} " << e.counter->value() << "\n";
+      if (e.gauge) o << e.name << "{" << e.labels << "} " << e.gauge->value() << "\n";
+      if (e.histogram) o << e.histogram->render(e.name, e.labels);
     }
-    if (e.counter) o << e.name << "{" << e.labels << "} " << e.counter->value() << "\n";
-    if (e.gauge) o << e.name << "{" << e.labels << "} " << e.gauge->value() << "\n";
-    if (e.histogram) o << e.histogram->render(e.name, e.labels);
   }
   return o.str();
 }

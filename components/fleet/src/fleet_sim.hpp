@@ -14,7 +14,7 @@
 #include "edgefly/fleet/layout.hpp"
 #include "edgefly/fleet/scheduling.hpp"
 #include "edgefly/reference_generator/reference_params.hpp"
-#include "edgefly/state_publisher/vehicle.hpp"
+#include "edgefly/state_publisher/vehicle_config.hpp"
 
 #include <memory>
 #include <string>
@@ -24,11 +24,9 @@ namespace edgefly::fleet {
 struct FleetSimConfig {
   LayoutParams fleet;
   SchedParams sched;
-  // vehicle (edgefly-state-publisher's keys)
-  std::string urdf = "../../../bringup/urdf/firefly.urdf";  // relative to the config file
-  double odometry_rate_hz = 100.0;    // also the relay's rate and the pacing of the simulation
-  vehicle::UrdfOptions urdf_options;
-  vehicle::SimParams sim;
+  // vehicle (edgefly-state-publisher's keys: urdf, odometry_rate_hz, urdf.*, sim.*); the odometry
+  // rate is also the relay's rate and the pacing of the simulation
+  vehicle::VehicleConfig vehicle{"../../../bringup/urdf/firefly.urdf"};  // urdf relative to the config file
   // relay (edgefly-command-relay's core keys)
   relay::Params relay;
   double status_rate_hz = 10.0;

@@ -10,7 +10,8 @@ int main(int argc, char** argv) {
   auto av = edgefly::fleet::as_argv(args);
   return edgefly::app::run(
       static_cast<int>(args.size()), av.data(),
-      {"edgefly-fleet-sim", "N simulated vehicles with their relays and references in one robot-side process", "fleet_sim"},
+      {"edgefly-fleet-sim", "N simulated vehicles with their relays and references in one robot-side process", "fleet_sim",
+       true},
       [&](edgefly::params::Table& t, CLI::App& cli) {
         config.bind(t);
         // Shown by --help; the value itself arrives as --set fleet.vehicles=N (vehicles_flag.hpp).

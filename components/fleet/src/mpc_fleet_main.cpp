@@ -10,7 +10,7 @@ int main(int argc, char** argv) {
   auto av = edgefly::fleet::as_argv(args);
   return edgefly::app::run(
       static_cast<int>(args.size()), av.data(),
-      {"edgefly-mpc-fleet", "The nonlinear MPCs of N vehicles in one edge process, over Fast DDS", "mpc_fleet"},
+      {"edgefly-mpc-fleet", "The nonlinear MPCs of N vehicles in one edge process, over Fast DDS", "mpc_fleet", true},
       [&](edgefly::params::Table& t, CLI::App& cli) {
         config.bind(t);
         // Shown by --help; the value itself arrives as --set fleet.vehicles=N (vehicles_flag.hpp).

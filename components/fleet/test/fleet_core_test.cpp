@@ -3,7 +3,6 @@
 #include "edgefly/fleet/deadline_monitor.hpp"
 #include "edgefly/fleet/layout.hpp"
 #include "edgefly/fleet/ready_queue.hpp"
-#include "edgefly/fleet/rtt_filter.hpp"
 #include "edgefly/fleet/scheduling.hpp"
 
 #include <gtest/gtest.h>
@@ -193,33 +192,6 @@ TEST(FleetSched, ThreadCpuTimeGrowsWithWork) {
   volatile double x = 0;
   for (int i = 0; i < 2000000; ++i) x = x + std::sqrt(static_cast<double>(i));
   EXPECT_GT(thread_cpu_s(), a);
-}
-
-}  // namespace
-}  // namespace edgefly::fleet
-
-namespace edgefly::fleet {
-namespace {
-
-TEST(FleetRttFilter, WaitsForMinSamplesThenTakesTheMedian) {
-  RttFilter f(5, 3);
-  f.add(0.100);  // cold-start outlier
-  f.add(0.002);
-  EXPECT_TRUE(std::isnan(f.estimate()));
-  f.add(0.001);
-  EXPECT_DOUBLE_EQ(f.estimate(), 0.002);
-  f.add(0.003);
-  EXPECT_DOUBLE_EQ(f.estimate(), 0.0025);  // {0.1, 0.002, 0.001, 0.003}
-  f.add(NAN);
-  f.add(-1.0);
-  EXPECT_EQ(f.count(), 4u);
-}
-
-TEST(FleetRttFilter, ForgetsAStallAfterHalfAWindow) {
-  RttFilter f(5, 1);
-  for (int i = 0; i < 5; ++i) f.add(0.2);
-  for (int i = 0; i < 3; ++i) f.add(0.001);
-  EXPECT_DOUBLE_EQ(f.estimate(), 0.001);
 }
 
 }  // namespace

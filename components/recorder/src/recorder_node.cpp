@@ -41,8 +41,7 @@ void RecorderConfig::bind(params::Table& t) {
 namespace {
 
 const char* relay_state_name(int s) {
-  static const char* names[] = {"WAIT", "NOMINAL", "COAST", "FALLBACK", "LAND", "DISARMED"};
-  return (s >= 0 && s < 6) ? names[s] : "UNKNOWN";
+  return (s >= 0 && s < 256) ? wire::relay_state_name(static_cast<std::uint8_t>(s)) : "UNKNOWN";  // the IDL's names
 }
 
 std::vector<std::string> split(const std::string& s, char sep) {
@@ -145,7 +144,7 @@ struct RecorderNode::Impl {
                                        "t_s,controller,seq,t_ttre_ms,t_exec_ms,t_tter_ms,rtt_ms,solve_ms,clock_offset_ms,offset_exact");
     status_csv = std::make_unique<Csv>(dir / "relay_status.csv",
                                        "t_s,state,active_controller,accepted,rejected_stale,rejected_order,"
-                                       "rejected_nonfinite,rejected_range,rejected_coverage,controller_switches,last_command_age_ms");
+                                       "rejected_nonfinite,rejected_range,rejected_coverage,controller_switches,last_command_rtt_ms");
     diag_csv = std::make_unique<Csv>(dir / "mpc_diagnostics.csv",
                                      "t_s,controller,backend,seq,status,iterations,cost,solve_time_us,max_defect,"
                                      "odom_rejected_nonfinite,odom_rejected_stale,odom_rejected_order,solver_failures");
@@ -234,7 +233,7 @@ struct RecorderNode::Impl {
           const std::string state = relay_state_name(m.state());
           status_csv->row(rel_s(convert::from_msg_time(m.header().stamp())), state, m.active_controller(), m.accepted(),
                           m.rejected_stale(), m.rejected_order(), m.rejected_nonfinite(), m.rejected_range(),
-                          m.rejected_coverage(), m.controller_switches(), m.last_command_age_ms());
+                          m.rejected_coverage(), m.controller_switches(), m.last_command_rtt_ms());
           std::lock_guard<std::mutex> lock(mutex);
           states_visited.insert(state);
           if (state_sequence.empty() || state_sequence.back() != state) state_sequence.push_back(state);

@@ -4,10 +4,8 @@
 #include "edgefly/common/app.hpp"
 #include "edgefly/common/clock.hpp"
 #include "edgefly/common/convert.hpp"
-#include "edgefly/state_publisher/vehicle.hpp"
-
-#include <mav_msgs/msg/RollPitchYawrateThrustPubSubTypes.h>
-#include <nav_msgs/msg/OdometryPubSubTypes.h>
+#include "edgefly/common/message_io.hpp"
+#include "edgefly/state_publisher/vehicle_config.hpp"
 
 #include <mutex>
 
@@ -15,40 +13,22 @@ namespace edgefly::vehicle {
 namespace {
 
 struct Config {
-  std::string urdf = "../urdf/firefly.urdf";  // relative to the config file
-  double odometry_rate_hz = 100.0;
+  VehicleConfig vehicle;  // urdf, odometry_rate_hz, urdf.*, sim.* (shared with edgefly-fleet-sim)
   double max_catch_up_s = 1.0;
   std::string frame_id = "world";
-  UrdfOptions urdf_options;
-  SimParams sim;
   void bind(params::Table& t) {
-    t.add("urdf", &urdf, "vehicle description (URDF with the <edgefly_multirotor> element); relative to the config file");
-    t.add("odometry_rate_hz", &odometry_rate_hz, "odometry publish rate (also the real-time pacing of the simulation)", 1.0, 1000.0);
+    vehicle::bind(t, vehicle);
     t.add("max_catch_up_s", &max_catch_up_s,
           "after a stall of this process (starved of CPU, or blocked in a DDS write) the missed time is simulated, "
           "up to this much: the vehicle keeps flying when its host stalls, as a real one does (0: no catch-up, a stall freezes the vehicle)",
           0.0, 10.0);
     t.add("frame_id", &frame_id, "odometry header.frame_id");
-    vehicle::bind(t, urdf_options);
-    vehicle::bind(t, sim);
-    t.rule([this]() -> std::optional<std::string> {
-      if (sim.rate_hz < odometry_rate_hz)
-        return "sim.rate_hz: " + std::to_string(sim.rate_hz) + " is below odometry_rate_hz " +
-               std::to_string(odometry_rate_hz) + " (the integrator must step at least once per odometry sample)";
-      return std::nullopt;
-    });
   }
 };
 
 void run(app::Context& ctx, const Config& config) {
-  const std::string urdf_path = ctx.resolve_path(config.urdf);
-  VehicleParams params;
-  try {
-    params = load_urdf_file(urdf_path, config.urdf_options);
-  } catch (const UrdfError& e) {
-    throw params::ConfigError(std::string("urdf: ") + e.what());
-  }
-  Vehicle vehicle(params, config.sim);
+  const VehicleParams params = load_vehicle_params(ctx.resolve_path(config.vehicle.urdf), config.vehicle.urdf_options);
+  Vehicle vehicle(params, config.vehicle.sim);
   std::mutex mutex;
   auto& m = ctx.metrics();
   auto& m_cmds = m.counter("edgefly_vehicle_commands_total", "attitude-thrust commands applied");
@@ -62,9 +42,8 @@ void run(app::Context& ctx, const Config& config) {
   TimeNs last_cmd_mono = 0;
 
   auto& p = ctx.participant();
-  dds::Writer<nav_msgs::msg::Odometry, nav_msgs::msg::OdometryPubSubType> odom_writer(p, ctx.topic("odometry"),
-                                                                                       dds::Qos::state());
-  dds::Reader<mav_msgs::msg::RollPitchYawrateThrust, mav_msgs::msg::RollPitchYawrateThrustPubSubType> cmd_reader(
+  dds::OdometryWriter odom_writer(p, ctx.topic("odometry"), dds::Qos::state());
+  dds::AttitudeReader cmd_reader(
       p, ctx.topic("command/roll_pitch_yawrate_thrust"), dds::Qos::state(),
       [&](const mav_msgs::msg::RollPitchYawrateThrust& msg, const dds::SampleMeta&) {
         AttitudeThrustCommand cmd;
@@ -86,9 +65,9 @@ void run(app::Context& ctx, const Config& config) {
   });
   ctx.log().info("{}: {:.3f} kg, {} rotors, max thrust {:.1f} N; publishing {} at {} Hz; waiting for {} ...",
                  params.name, params.mass_kg, params.rotor_count(), params.max_total_thrust_n(), ctx.topic("odometry"),
-                 config.odometry_rate_hz, ctx.topic("command/roll_pitch_yawrate_thrust"));
-  RateLoop loop(config.odometry_rate_hz);
-  const double dt = 1.0 / config.odometry_rate_hz;
+                 config.vehicle.odometry_rate_hz, ctx.topic("command/roll_pitch_yawrate_thrust"));
+  RateLoop loop(config.vehicle.odometry_rate_hz);
+  const double dt = 1.0 / config.vehicle.odometry_rate_hz;
   nav_msgs::msg::Odometry msg;
   const std::string child = ctx.ns() + "/base_link";
   bool got_command = false;

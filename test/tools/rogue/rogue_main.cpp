@@ -67,7 +67,7 @@ constexpr Kind kOdomKinds[] = {
     {"stale", "order"},               // a genuine sample from >= 1 s ago, replayed
     {"reordered", "order"},           // a genuine sample from ~30 ms ago, replayed
     {"duplicate", "order"},           // the newest genuine sample, replayed verbatim
-    {"future", "range"},              // stamped 10 s ahead
+    {"future", "future"},             // stamped 10 s ahead (edgefly-mpc counts it apart from range)
     {"range_position", "range"},      // 1e6 m away
     {"range_speed", "range"},         // 1e4 m/s
 };

@@ -120,14 +120,14 @@ TEST(CommandRelayTiming, RelayReportsTimingOfAcceptedCommandsOnly) {
   Relay relay(test::test_params(), test::kHost);
   MpcCommand c = test::nominal_command("mpc-a", 1, 1000 * kMs);
   const CommandResult ok = relay.on_command(c, 1030 * kMs);
-  ASSERT_TRUE(ok.timing.has_value());
-  EXPECT_TRUE(ok.timing->offset_exact);
-  EXPECT_NEAR(ok.timing->rtt_ms, 30.0, 1e-9);
-  EXPECT_NEAR(ok.timing->t_ttre_ms, 10.0, 1e-9);
-  EXPECT_NEAR(ok.timing->t_exec_ms, 6.0, 1e-9);
-  EXPECT_NEAR(ok.timing->t_tter_ms, 14.0, 1e-9);
-  EXPECT_NEAR(relay.last_command_age_ms(), 30.0, 1e-9);
-  EXPECT_FALSE(relay.on_command(c, 1031 * kMs).timing.has_value()) << "duplicate";
+  ASSERT_TRUE(ok.timed);
+  EXPECT_TRUE(ok.timing.offset_exact);
+  EXPECT_NEAR(ok.timing.rtt_ms, 30.0, 1e-9);
+  EXPECT_NEAR(ok.timing.t_ttre_ms, 10.0, 1e-9);
+  EXPECT_NEAR(ok.timing.t_exec_ms, 6.0, 1e-9);
+  EXPECT_NEAR(ok.timing.t_tter_ms, 14.0, 1e-9);
+  EXPECT_NEAR(relay.last_command_rtt_ms(), 30.0, 1e-9);
+  EXPECT_FALSE(relay.on_command(c, 1031 * kMs).timed) << "duplicate";
 }
 
 TEST(CommandRelayHostId, Fnv1a64KnownVectorsAndBootId) {

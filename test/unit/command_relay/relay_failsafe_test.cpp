@@ -226,14 +226,14 @@ TEST(CommandRelayFailsafe, EarlyPlansNeedTheEarlyTolerance) {
   const CommandResult early = Relay(p, test::kHost).on_command(c, 130 * kMs);
   EXPECT_EQ(early.verdict.reason, RejectReason::kCoverage);
   EXPECT_TRUE(early.verdict.early);
-  ASSERT_TRUE(early.timing.has_value()) << "an early plan still reports its round trip to the MPC";
-  EXPECT_NEAR(early.timing->rtt_ms, 30.0, 1e-9);
+  ASSERT_TRUE(early.timed) << "an early plan still reports its round trip to the MPC";
+  EXPECT_NEAR(early.timing.rtt_ms, 30.0, 1e-9);
   MpcCommand expired = test::nominal_command("mpc-a", 1, 100 * kMs);
   expired.plan_start_ns = 130 * kMs - 1500 * kMs;  // a plan that ended before now: not "early"
   const CommandResult late = Relay(p, test::kHost).on_command(expired, 130 * kMs);
   EXPECT_EQ(late.verdict.reason, RejectReason::kCoverage);
   EXPECT_FALSE(late.verdict.early);
-  EXPECT_FALSE(late.timing.has_value());
+  EXPECT_FALSE(late.timed);
   p.validation.early_tolerance_s = 0.02;
   Relay relay(p, test::kHost);
   EXPECT_TRUE(relay.on_command(c, 130 * kMs).verdict.accepted());

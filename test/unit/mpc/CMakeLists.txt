@@ -8,3 +8,13 @@ gtest_discover_tests(edgefly_mpc_unit_tests PROPERTIES LABELS unit DISCOVERY_TIM
 add_executable(edgefly_mpc_alloc_tests test_no_alloc.cpp)
 target_link_libraries(edgefly_mpc_alloc_tests PRIVATE edgefly::mpc_core GTest::gtest_main edgefly_warnings)
 gtest_discover_tests(edgefly_mpc_alloc_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
+
+# The input gate of edgefly-mpc and edgefly-mpc-fleet: odometry checks by reason, rate limit, RTT filter.
+add_executable(edgefly_mpc_gate_tests test_input_gate.cpp)
+target_link_libraries(edgefly_mpc_gate_tests PRIVATE edgefly::mpc_core GTest::gtest_main edgefly_warnings)
+gtest_discover_tests(edgefly_mpc_gate_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
+
+# The per-cycle path of both MPC executables (MpcCycle): the same rogue odometry refused by reason,
+# and no allocation per cycle (operator new and Eigen's heap, the libraries recompiled to check it).
+edgefly_add_alloc_test(edgefly_mpc_cycle_tests SOURCES test_mpc_cycle.cpp
+  RECOMPILE edgefly::mpc_core edgefly::mpc_cycle edgefly::convert LINK nlohmann_json::nlohmann_json)

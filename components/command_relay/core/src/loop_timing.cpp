@@ -13,9 +13,15 @@ LoopTimingEstimator::LoopTimingEstimator(std::uint64_t own_host_id, int window)
     : own_host_id_(own_host_id), window_(static_cast<std::size_t>(std::max(window, 1))) {}
 
 LoopTimingSample LoopTimingEstimator::on_command(const MpcCommand& cmd, TimeNs receive_ns) {
-  const TimeNs t1 = cmd.odom_stamp_ns, t2 = cmd.odom_receive_ns, t3 = cmd.send_ns, t4 = receive_ns;
   LoopTimingSample s;
-  s.controller_id = cmd.controller_id;
+  on_command(cmd, receive_ns, s);
+  return s;
+}
+
+void LoopTimingEstimator::on_command(const MpcCommand& cmd, TimeNs receive_ns, LoopTimingSample& s) {
+  const TimeNs t1 = cmd.odom_stamp_ns, t2 = cmd.odom_receive_ns, t3 = cmd.send_ns, t4 = receive_ns;
+  s.stamp_ns = receive_ns;
+  s.controller_id = cmd.controller_id;  // capacity kept
   s.seq = cmd.seq;
   const TimeNs rtt = t4 - t1;
   const TimeNs exec = t3 - t2;
@@ -24,12 +30,14 @@ LoopTimingSample LoopTimingEstimator::on_command(const MpcCommand& cmd, TimeNs r
   s.solve_ms = ms(cmd.solve_end_ns - cmd.solve_start_ns);
 
   TimeNs offset = 0;
+  s.offset_exact = false;
   if (own_host_id_ != 0 && cmd.edge_host_id == own_host_id_) {
     s.offset_exact = true;
   } else {
     const TimeNs a = t2 - t1, b = t3 - t4;  // each = offset +- one travel time
     const Exchange ex{rtt - exec, a / 2 + b / 2 + (a % 2 + b % 2) / 2};
     Window& w = windows_[cmd.edge_host_id];
+    if (w.ring.capacity() < window_) w.ring.reserve(window_);  // once per edge host
     if (w.ring.size() < window_) {
       w.ring.push_back(ex);
     } else {
@@ -43,7 +51,6 @@ LoopTimingSample LoopTimingEstimator::on_command(const MpcCommand& cmd, TimeNs r
   s.clock_offset_ms = ms(offset);
   s.t_ttre_ms = ms((t2 - t1) - offset);
   s.t_tter_ms = ms((t4 - t3) + offset);
-  return s;
 }
 
 }  // namespace edgefly::relay

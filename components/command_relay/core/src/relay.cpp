@@ -39,18 +39,6 @@ bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
 }  // namespace
 
-const char* to_string(RelayState s) {
-  switch (s) {
-    case RelayState::kWait: return "WAIT";
-    case RelayState::kNominal: return "NOMINAL";
-    case RelayState::kCoast: return "COAST";
-    case RelayState::kFallback: return "FALLBACK";
-    case RelayState::kLand: return "LAND";
-    case RelayState::kDisarmed: return "DISARMED";
-  }
-  return "?";
-}
-
 Relay::Relay(const Params& params, std::uint64_t own_host_id)
     : params_(checked(params)),
       fresh_timeout_ns_(to_ns(params.failsafe.fresh_timeout_s)),
@@ -66,21 +54,27 @@ Relay::Relay(const Params& params, std::uint64_t own_host_id)
   plan_.reserve(static_cast<std::size_t>(params.validation.max_plan_steps));
 }
 
-CommandResult Relay::on_command(const MpcCommand& cmd, TimeNs now_ns) {
-  CommandResult r;
+const CommandResult& Relay::on_command(const MpcCommand& cmd, TimeNs now_ns) {
+  CommandResult& r = result_;
   r.verdict = validator_.check(cmd, now_ns);
+  r.fresh = false;
+  r.timed = false;
   if (!r.verdict.accepted()) {
     ++counters_.rejected[static_cast<std::size_t>(*r.verdict.reason)];
     // A plan that starts too far ahead is not played, but its round trip is still reported: the MPC
     // sizes its delay compensation from this feedback, and feedback from accepted commands only would
     // lock it out for good once a burst of late arrivals has inflated its estimate.
-    if (r.verdict.early) r.timing = timing_.on_command(cmd, now_ns);
+    if (r.verdict.early) {
+      timing_.on_command(cmd, now_ns, r.timing);
+      r.timed = true;
+    }
     return r;
   }
   validator_.accept(cmd);
   ++counters_.accepted;
-  r.timing = timing_.on_command(cmd, now_ns);
-  last_rtt_ms_ = r.timing->rtt_ms;
+  timing_.on_command(cmd, now_ns, r.timing);
+  r.timed = true;
+  last_rtt_ms_ = r.timing.rtt_ms;
   if (cmd.status == static_cast<std::uint8_t>(CommandStatus::kSafePlan)) {
     // The edge solver failed: its hover plan was solved from a state it could not track. Keep the
     // buffered plan, do not refresh, and break the recovery streak; the relay's own hold takes over.
@@ -231,6 +225,22 @@ AttitudeThrustCommand Relay::tick(TimeNs now_ns) {
   out.yaw_rate_rad_s = u.yaw_rate_rad_s;
   out.thrust_n = u.thrust_mps2 * params_.vehicle.mass_kg;
   return out;
+}
+
+void Relay::status(TimeNs now_ns, RelayStatusSample& out) const {
+  out.stamp_ns = now_ns;
+  out.state = state_;
+  out.active_controller = active_controller_;  // capacity kept
+  out.state_changes = state_changes_;
+  out.controller_switches = controller_switches_;
+  out.accepted = counters_.accepted;
+  out.rejected_stale = counters_.rejected_by(RejectReason::kStale);
+  out.rejected_order = counters_.rejected_by(RejectReason::kOrder);
+  out.rejected_nonfinite = counters_.rejected_by(RejectReason::kNonFinite);
+  out.rejected_range = counters_.rejected_by(RejectReason::kRange);
+  out.rejected_coverage = counters_.rejected_by(RejectReason::kCoverage);
+  out.odom_rejected = counters_.odom_rejected;
+  out.last_command_rtt_ms = last_rtt_ms_;
 }
 
 void Relay::reset() {

@@ -120,6 +120,25 @@ std::string apply_priority(const SchedParams& p) {
                             "): " + std::strerror(rc);
 }
 
+std::vector<std::string> place_process(const SchedParams& p) {
+  std::vector<std::string> warnings;
+  if (const std::string e = pin_process(parse_cpu_list(p.process_cpus)); !e.empty())
+    warnings.push_back("sched.process_cpus: " + e + " (running unpinned)");
+  if (p.scope == "process")
+    if (const std::string e = apply_priority(p); !e.empty())
+      warnings.push_back("sched.scope process: " + e + " (running at normal priority)");
+  return warnings;
+}
+
+std::vector<std::string> place_thread(const SchedParams& p, const std::vector<int>& cpus) {
+  std::vector<std::string> warnings;
+  if (const std::string e = pin_current_thread(cpus); !e.empty())
+    warnings.push_back("sched.worker_cpus: " + e + " (running unpinned)");
+  if (const std::string e = apply_priority(p); !e.empty())
+    warnings.push_back("sched.policy/priority/nice not applied: " + e + " (running at normal priority)");
+  return warnings;
+}
+
 int current_cpu() { return sched_getcpu(); }
 
 double thread_cpu_s() {

@@ -36,6 +36,8 @@ struct Identity {
   std::string executable;   // "edgefly-mpc"
   std::string description;  // one line for --help
   std::string role;         // "mpc": security identity and metrics label
+  bool multi_vehicle = false;  // serves several vehicles (the fleet executables): metrics carry no
+                               // process-wide vehicle label, each series names its own
 };
 
 /// Options every component has (config keys at the top level of its YAML).

@@ -2,6 +2,8 @@
 // IDL messages are converted to and from these once, at the node boundary (convert.hpp).
 #pragma once
 
+#include "edgefly/wire_names.hpp"
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -21,26 +23,25 @@ constexpr double ns_to_s(TimeNs t_ns) { return static_cast<double>(t_ns) * 1e-9;
 constexpr TimeNs s_to_ns(double t_s) { return static_cast<TimeNs>(t_s * 1e9); }
 
 /// MpcCommand.status: set by the MPC, read by the relay (a safe plan is not fresh) and the recorder.
+/// The values are idl/edgefly/msg/MpcCommand.idl's MpcCommand_Constants (checked in convert.cpp).
 enum class CommandStatus : std::uint8_t {
   kOk = 0,             // solver converged within tolerance
   kMaxIterations = 1,  // iteration cap hit; the plan is usable (finite, within bounds)
   kSafePlan = 2,       // invalid input or solver failure: a hover plan, not a fresh command
 };
 
-constexpr const char* to_string(CommandStatus status) {
-  switch (status) {
-    case CommandStatus::kOk: return "OK";
-    case CommandStatus::kMaxIterations: return "MAX_ITERATIONS";
-    case CommandStatus::kSafePlan: return "SAFE_PLAN";
-  }
-  return "UNKNOWN";
-}
+/// The name on the wire ("OK", "MAX_ITERATIONS", "SAFE_PLAN"), from the IDL constants.
+constexpr const char* to_string(CommandStatus status) { return wire::command_status_name(static_cast<std::uint8_t>(status)); }
 
 /// The name of an MpcCommand.status octet as it comes off the wire: any value, "UNKNOWN" past 2.
-constexpr const char* command_status_name(std::uint8_t status) {
-  return status <= static_cast<std::uint8_t>(CommandStatus::kSafePlan) ? to_string(static_cast<CommandStatus>(status))
-                                                                       : "UNKNOWN";
-}
+constexpr const char* command_status_name(std::uint8_t status) { return wire::command_status_name(status); }
+
+/// RelayStatus.state: the relay's failsafe state (docs/relay.md). The values are
+/// idl/edgefly/msg/RelayStatus.idl's RelayStatus_Constants (checked in convert.cpp).
+enum class RelayState : std::uint8_t { kWait = 0, kNominal = 1, kCoast = 2, kFallback = 3, kLand = 4, kDisarmed = 5 };
+
+/// The name on the wire ("WAIT", "NOMINAL", ...), from the IDL constants.
+constexpr const char* to_string(RelayState state) { return wire::relay_state_name(static_cast<std::uint8_t>(state)); }
 
 /// One odometry sample of the vehicle, as nav_msgs/Odometry carries it in edgefly.
 struct OdometrySample {
@@ -50,6 +51,13 @@ struct OdometrySample {
   Eigen::Quaterniond q_W_B = Eigen::Quaterniond::Identity();  // body -> world
   Eigen::Vector3d w_B = Eigen::Vector3d::Zero();         // [rad/s] body rates, body frame
 };
+
+/// Whether a finite odometry sample is physically plausible: |x|, |y|, |z| <= max_position_m and
+/// |v_W| <= max_speed_mps. The one range check of odometry, for the MPC's input gate and the relay's
+/// fallback input alike (a rogue or broken publisher's finite garbage).
+inline bool odometry_plausible(const OdometrySample& s, double max_position_m, double max_speed_mps) {
+  return !(s.p_W.array().abs() > max_position_m).any() && !(s.v_W.norm() > max_speed_mps);
+}
 
 /// One sample of the reference trajectory.
 struct ReferenceSample {

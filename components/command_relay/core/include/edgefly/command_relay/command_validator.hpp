@@ -3,7 +3,7 @@
 #pragma once
 
 #include "edgefly/command_relay/input_limiter.hpp"
-#include "edgefly/command_relay/mpc_command.hpp"
+#include "edgefly/common/loop_types.hpp"
 
 #include <cstdint>
 #include <optional>

@@ -8,8 +8,8 @@
 #include "edgefly/command_relay/fallback_controller.hpp"
 #include "edgefly/command_relay/input_limiter.hpp"
 #include "edgefly/command_relay/loop_timing.hpp"
-#include "edgefly/command_relay/mpc_command.hpp"
 #include "edgefly/command_relay/relay_params.hpp"
+#include "edgefly/common/loop_types.hpp"
 
 #include <array>
 #include <cstdint>
@@ -18,9 +18,9 @@
 
 namespace edgefly::relay {
 
-/// Numbering of RelayStatus.state.
-enum class RelayState : std::uint8_t { kWait = 0, kNominal = 1, kCoast = 2, kFallback = 3, kLand = 4, kDisarmed = 5 };
-const char* to_string(RelayState s);
+/// RelayStatus.state, numbered and named by the IDL constants (edgefly/common/types.hpp).
+using edgefly::RelayState;
+using edgefly::to_string;
 
 struct RelayCounters {
   std::uint64_t accepted = 0;            // passed validation (SAFE_PLAN included)
@@ -32,8 +32,10 @@ struct RelayCounters {
 
 struct CommandResult {
   Verdict verdict;
-  bool fresh = false;                      // accepted and counts as fresh (status OK or MAX_ITERATIONS)
-  std::optional<LoopTimingSample> timing;  // every accepted command, and early plans (Verdict::early)
+  bool fresh = false;         // accepted and counts as fresh (status OK or MAX_ITERATIONS)
+  bool timed = false;         // `timing` holds this command's timing: every accepted command, and early
+                              // plans (Verdict::early)
+  LoopTimingSample timing;    // meaningful when timed
 };
 
 class Relay {
@@ -41,8 +43,9 @@ class Relay {
   /// own_host_id: local_host_id() of this machine. Throws std::invalid_argument listing validate(params).
   Relay(const Params& params, std::uint64_t own_host_id);
 
-  /// An MPC command received at now_ns (robot clock).
-  CommandResult on_command(const MpcCommand& cmd, TimeNs now_ns);
+  /// An MPC command received at now_ns (robot clock). The result is the relay's own, reused by the
+  /// next call (no allocation per command): copy what must outlive it.
+  const CommandResult& on_command(const MpcCommand& cmd, TimeNs now_ns);
   /// Vehicle odometry (for FALLBACK/LAND and landing detection); false if refused (and counted).
   bool on_odometry(const OdometrySample& odom, TimeNs now_ns);
   /// The reference point the vehicle should be at now (from the reference preview): the hold target.
@@ -58,7 +61,10 @@ class Relay {
   std::uint64_t state_changes() const { return state_changes_; }
   std::uint64_t controller_switches() const { return controller_switches_; }
   /// [ms] RTT of the newest accepted command (NaN before the first).
-  double last_command_age_ms() const { return last_rtt_ms_; }
+  double last_command_rtt_ms() const { return last_rtt_ms_; }
+  /// The relay's state and counters at now_ns as RelayStatus carries them, into `out` (reused: no
+  /// allocation once the controller id has the capacity). The one place the status is assembled.
+  void status(TimeNs now_ns, RelayStatusSample& out) const;
   /// The last output before conversion to newtons (mass-normalised thrust).
   const PlanStep& last_input() const { return limiter_.last(); }
   /// Position/yaw held by FALLBACK (and the xy of LAND); meaningful once FALLBACK was entered.
@@ -86,6 +92,7 @@ class Relay {
   std::uint64_t state_changes_ = 0;
   std::uint64_t controller_switches_ = 0;
   RelayCounters counters_;
+  CommandResult result_;  // on_command's, reused
   double last_rtt_ms_;
 
   // buffered plan (the newest fresh command's)

@@ -36,6 +36,15 @@ std::string pin_process(const std::vector<int>& cpus);
 /// Applies policy/priority (fifo, rr) or nice (other) to the calling thread. "" or why it failed.
 std::string apply_priority(const SchedParams& p);
 
+/// The start-up placement of a fleet process, called before DDS starts (its threads inherit it):
+/// sched.process_cpus, and with sched.scope process the policy/priority. Returns one line per
+/// setting that could not be applied (the caller logs them and runs unpinned / at normal priority).
+std::vector<std::string> place_process(const SchedParams& p);
+
+/// The placement of a solver or simulation thread (the calling thread): pinned to `cpus` (empty:
+/// not pinned), and sched.policy/priority/nice. Warnings as for place_process.
+std::vector<std::string> place_thread(const SchedParams& p, const std::vector<int>& cpus);
+
 /// The CPU the calling thread last ran on (-1 if unknown).
 int current_cpu();
 /// [s] CPU time consumed by the calling thread so far.

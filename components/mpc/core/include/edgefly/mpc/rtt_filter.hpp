@@ -1,4 +1,5 @@
-// The loop delay the edge MPC compensates, from the relay's measured RTTs (relay/loop_timing):
+// The loop delay the edge MPC compensates, from the relay's measured RTTs (relay/loop_timing),
+// part of the input gate (input_gate.hpp) of edgefly-mpc and edgefly-mpc-fleet alike:
 // the median of the last `window` samples, used once `min_samples` arrived (until then the caller
 // falls back to the odometry age). A median, not an EWMA seeded by the first sample: the first
 // command (a cold-start solve) or a stall can have a 10x RTT; an estimate that large starts plans
@@ -8,7 +9,7 @@
 #include <array>
 #include <cstddef>
 
-namespace edgefly::fleet {
+namespace edgefly::mpc {
 
 class RttFilter {
  public:
@@ -26,4 +27,4 @@ class RttFilter {
   std::size_t window_, min_samples_, next_ = 0, count_ = 0;
 };
 
-}  // namespace edgefly::fleet
+}  // namespace edgefly::mpc

@@ -1,11 +1,11 @@
 // Median RTT filter for delay compensation (see rtt_filter.hpp).
-#include "edgefly/fleet/rtt_filter.hpp"
+#include "edgefly/mpc/rtt_filter.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-namespace edgefly::fleet {
+namespace edgefly::mpc {
 
 RttFilter::RttFilter(std::size_t window, std::size_t min_samples) : window_(window), min_samples_(min_samples) {
   if (window < 1 || window > kMaxWindow) throw std::invalid_argument("RttFilter: window must be in [1, 64]");
@@ -30,4 +30,4 @@ double RttFilter::estimate() const {
   return 0.5 * (lo + hi);
 }
 
-}  // namespace edgefly::fleet
+}  // namespace edgefly::mpc

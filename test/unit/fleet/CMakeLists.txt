@@ -1,0 +1,10 @@
+# The fleet executables' per-vehicle cycles, in process and without DDS: N VehicleSim (the fleet
+# simulator's vehicle, relay and reference) closed through N MpcCycle (the fleet MPC's): no
+# allocation per cycle (operator new and Eigen's heap, the libraries recompiled to check it).
+if(TARGET edgefly::fleet_vehicle_sim AND TARGET edgefly::mpc_cycle)
+  edgefly_add_alloc_test(edgefly_fleet_cycle_tests SOURCES test_fleet_cycle.cpp
+    RECOMPILE edgefly::fleet_vehicle_sim edgefly::fleet_core edgefly::mpc_core edgefly::mpc_cycle
+              edgefly::relay_core edgefly::relay_cycle edgefly::vehicle_core edgefly::reference_core edgefly::convert
+    LINK nlohmann_json::nlohmann_json edgefly::urdfdom PkgConfig::tinyxml yaml-cpp)
+  target_compile_definitions(edgefly_fleet_cycle_tests PRIVATE EDGEFLY_URDF="${PROJECT_SOURCE_DIR}/bringup/urdf/firefly.urdf")
+endif()
