@@ -20,3 +20,14 @@ foreach(mode IN ITEMS circle failsafe robot)
     ENVIRONMENT "EDGEFLY_BIN=${PROJECT_BINARY_DIR}/bin")
 endforeach()
 add_subdirectory(identify)
+
+# One safety check, both MPCs: the same rogue odometry over DDS to a running edgefly-mpc and
+# edgefly-mpc-fleet, refused by reason in each one's /metrics, genuine odometry solved by both.
+add_executable(edgefly_rogue_odometry_test rogue_odometry_test.cpp)
+target_link_libraries(edgefly_rogue_odometry_test PRIVATE edgefly::common edgefly_test_support PkgConfig::httplib
+  GTest::gtest_main edgefly_warnings)
+if(TARGET edgefly-mpc-fleet)
+  add_dependencies(edgefly_rogue_odometry_test edgefly-mpc edgefly-mpc-fleet)
+endif()
+gtest_discover_tests(edgefly_rogue_odometry_test PROPERTIES LABELS integration TIMEOUT 120 RUN_SERIAL TRUE
+  ENVIRONMENT "PATH=${PROJECT_BINARY_DIR}/bin:$ENV{PATH}" DISCOVERY_TIMEOUT 30)
