@@ -19,7 +19,8 @@ if(TARGET edgefly::common AND TARGET edgefly::mpc_cycle AND TARGET edgefly::rela
 
   # One simulated vehicle without DDS (the fleet simulator's per-vehicle cycle; unit-tested).
   edgefly_library(fleet_vehicle_sim INCLUDE src SOURCES src/vehicle_sim.cpp
-    PUBLIC edgefly::fleet_core edgefly::common edgefly::vehicle_core edgefly::relay_cycle edgefly::reference_core)
+    PUBLIC edgefly::fleet_core edgefly::common edgefly::vehicle_core edgefly::relay_cycle edgefly::reference_core
+    edgefly::recorder_core)
 
   add_executable(edgefly-fleet-sim src/fleet_sim_main.cpp src/fleet_sim.cpp)
   target_link_libraries(edgefly-fleet-sim PRIVATE edgefly::fleet_vehicle_sim edgefly::recorder_core

@@ -4,6 +4,7 @@
 #include "edgefly/common/clock.hpp"
 #include "edgefly/common/message_io.hpp"
 #include "edgefly/recorder/stats.hpp"
+#include "edgefly/recorder/summary_json.hpp"
 #include "vehicle_sim.hpp"
 
 #include <nlohmann/json.hpp>
@@ -49,11 +50,7 @@ void FleetSimConfig::bind(params::Table& t) {
 
 namespace {
 
-nlohmann::json stats_json(const std::vector<double>& v) {
-  const auto s = recorder::summarize(v);
-  return {{"count", s.count}, {"mean", s.mean}, {"median", s.median}, {"p99", s.p99}, {"max", s.max},
-          {"min", s.min}, {"rms", s.rms}};
-}
+nlohmann::json stats_json(const std::vector<double>& v) { return recorder::stats_json(recorder::summarize(v)); }
 
 }  // namespace
 
@@ -275,6 +272,7 @@ struct FleetSim::Impl {
   nlohmann::json vehicle_summary(const VehicleSim& s) {
     const auto& c = s.relay().counters();
     const auto e = recorder::summarize(s.err.v), ea = recorder::summarize(s.err_after.v);
+    const auto chain = recorder::chain_fraction(s.timed, s.complete);
     std::set<std::string> visited(s.state_sequence.begin(), s.state_sequence.end());
     const auto& d = s.deadline().counts();
     nlohmann::json j;
@@ -286,7 +284,7 @@ struct FleetSim::Impl {
     j["timing"] = {{"rtt_ms", stats_json(s.rtt.v)}, {"t_ttre_ms", stats_json(s.ttre.v)},
                    {"t_exec_ms", stats_json(s.exec.v)}, {"t_tter_ms", stats_json(s.tter.v)},
                    {"solve_ms", stats_json(s.solve.v)}, {"commands_seen", s.timed}, {"commands_timed", s.complete},
-                   {"complete_chain_fraction", s.timed == 0 ? 0.0 : static_cast<double>(s.complete) / static_cast<double>(s.timed)},
+                   {"complete_chain_fraction", chain.fraction},
                    {"warmup_s", config.stats_warmup_s}};
     j["deadline"] = {{"period_ms", ns_to_s(period_ns) * 1e3}, {"cycles", d.cycles}, {"on_time", d.on_time},
                      {"late", d.late}, {"missed", d.missed}, {"misses", d.misses()}, {"miss_fraction", d.miss_fraction()},
@@ -306,7 +304,8 @@ struct FleetSim::Impl {
                                 {"coverage", c.rejected_by(relay::RejectReason::kCoverage)}}},
                   {"controller_switches", s.relay().controller_switches()},
                   {"active_controllers", std::vector<std::string>(s.controllers.begin(), s.controllers.end())},
-                  {"max_command_gap_ms", s.max_gap_ms}};
+                  {"max_command_gap_ms", s.gap.max_ms},
+                  {"command_gap_intervals", s.gap.intervals}};
     j["vehicle"] = {{"commands_rejected", s.cmd_rejected_by_vehicle}, {"state_resets", s.vehicle().state_resets()}};
     return j;
   }

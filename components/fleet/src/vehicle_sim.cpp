@@ -52,7 +52,7 @@ const relay::CommandResult& VehicleSim::on_command(const edgefly::msg::MpcComman
   const MpcCommand& cmd = relay_.command();
   if (!first_command_ns_) first_command_ns_ = now_ns;
   const bool window = in_window(now_ns);
-  if (window && last_accepted_ns_) max_gap_ms = std::max(max_gap_ms, ns_to_s(now_ns - *last_accepted_ns_) * 1e3);
+  if (window && last_accepted_ns_) gap.add(ns_to_s(now_ns - *last_accepted_ns_) * 1e3);
   last_accepted_ns_ = now_ns;
   controllers.insert(cmd.controller_id);  // a known id: found, no allocation
   if (!r.timed) return r;
@@ -60,8 +60,7 @@ const relay::CommandResult& VehicleSim::on_command(const edgefly::msg::MpcComman
   deadline_.on_command(cmd.odom_stamp_ns, now_ns);
   if (window) {
     ++timed;
-    if (std::isfinite(t.t_ttre_ms) && std::isfinite(t.t_exec_ms) && std::isfinite(t.t_tter_ms) && std::isfinite(t.rtt_ms))
-      ++complete;
+    if (recorder::chain_complete(t.t_ttre_ms, t.t_exec_ms, t.t_tter_ms, t.rtt_ms)) ++complete;
     rtt.add(t.rtt_ms);
     exec.add(t.t_exec_ms);
     ttre.add(t.t_ttre_ms);

@@ -3,13 +3,14 @@
 // reference (a phase-shifted copy of the trajectory at its own altitude), with the statistics its
 // summary.json reports. FleetSim owns the writers, the reader, the lock and the logs, and calls
 // on_command() and tick(); tests call them directly and count allocations
-// (test/unit/fleet/test_fleet_no_alloc.cpp: none per cycle).
+// (test/unit/fleet/test_fleet_cycle.cpp: none per cycle).
 #pragma once
 
 #include "edgefly/command_relay/relay_cycle.hpp"
 #include "edgefly/fleet/deadline_monitor.hpp"
 #include "edgefly/fleet/layout.hpp"
 #include "edgefly/fleet/series.hpp"
+#include "edgefly/recorder/summary.hpp"
 #include "edgefly/reference_generator/reference_params.hpp"
 #include "edgefly/reference_generator/trajectory.hpp"
 #include "edgefly/state_publisher/vehicle.hpp"
@@ -89,7 +90,7 @@ class VehicleSim {
   std::set<std::string> controllers;
   Series rtt, exec, ttre, tter, solve, err, err_after;
   std::vector<Track> track;
-  double max_gap_ms = 0.0;
+  recorder::GapStats gap;  // between accepted commands in the statistics window
   double window_s = 0.0;  // [s] length of the statistics window (first command + warm-up .. end)
 
  private:

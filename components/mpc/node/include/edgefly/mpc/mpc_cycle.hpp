@@ -3,7 +3,7 @@
 // (converted by convert.hpp, judged by the input gate), the controller steps, and the command and
 // diagnostics messages go out, with the same metrics in both executables. It owns no DDS entity:
 // the executables own readers, writers, threads and locks, and tests call it directly
-// (test/unit/mpc/test_cycle_no_alloc.cpp runs it in a loop and counts allocations: none).
+// (test/unit/mpc/test_mpc_cycle.cpp runs it in a loop and counts allocations: none).
 //
 // Threads. The input side (on_odometry, commit_reference, on_loop_timing, ready, take, health) is
 // called under the caller's lock; convert_reference() by the reference listener alone, without the
