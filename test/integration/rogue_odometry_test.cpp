@@ -41,7 +41,9 @@ double scrape(int port, const std::string& name, const std::string& label) {
   std::istringstream in(res->body);
   double sum = 0.0;
   for (std::string line; std::getline(in, line);) {
-    if (line.rfind(name + "{", 0) != 0 || line.find(label) == std::string::npos) continue;
+    // name{labels} value, or the bare name when a series has no label
+    const bool series = line.rfind(name + "{", 0) == 0 || line.rfind(name + " ", 0) == 0;
+    if (!series || line.find(label) == std::string::npos) continue;
     sum += std::stod(line.substr(line.rfind(' ') + 1));
   }
   return sum;
