@@ -33,3 +33,13 @@ foreach(check IN ITEMS mcap foxglove)
   set_tests_properties(integration.ecosystem.${check} PROPERTIES LABELS integration TIMEOUT 240 RUN_SERIAL TRUE
     SKIP_RETURN_CODE 77 ENVIRONMENT "EDGEFLY_BIN=${PROJECT_BINARY_DIR}/bin")
 endforeach()
+# One safety check, both MPCs: the same rogue odometry over DDS to a running edgefly-mpc and
+# edgefly-mpc-fleet, refused by reason in each one's /metrics, genuine odometry solved by both.
+add_executable(edgefly_rogue_odometry_test rogue_odometry_test.cpp)
+target_link_libraries(edgefly_rogue_odometry_test PRIVATE edgefly::common edgefly_test_support PkgConfig::httplib
+  GTest::gtest_main edgefly_warnings)
+if(TARGET edgefly-mpc-fleet)
+  add_dependencies(edgefly_rogue_odometry_test edgefly-mpc edgefly-mpc-fleet)
+endif()
+gtest_discover_tests(edgefly_rogue_odometry_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" LABELS integration TIMEOUT 120 RUN_SERIAL TRUE
+  ENVIRONMENT "PATH=${PROJECT_BINARY_DIR}/bin:$ENV{PATH}" DISCOVERY_TIMEOUT 30)

@@ -28,7 +28,7 @@ def flight(state=lambda t: "NOMINAL", status_hz=20.0, status_end=None, cmd=lambd
     f = {}
     status_end = dur - 0.02 if status_end is None else status_end
     rows, acc, t, k = ["t_s,state,active_controller,accepted,rejected_stale,rejected_order,rejected_nonfinite,"
-                       "rejected_range,rejected_coverage,controller_switches,last_command_age_ms"], 0, 0.5, 0
+                       "rejected_range,rejected_coverage,controller_switches,last_command_rtt_ms"], 0, 0.5, 0
     while t <= status_end + 1e-9:
         acc = int((t - 0.5) * 100)
         rows.append("%.3f,%s,mpc-a,%d,0,0,0,0,0,0,3.1" % (t, state(t), acc))

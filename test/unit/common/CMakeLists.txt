@@ -37,3 +37,9 @@ target_compile_definitions(common_security_test PRIVATE EDGEFLY_SOURCE_DIR="${PR
 add_test(NAME unit.common.security COMMAND common_security_test)
 set_tests_properties(unit.common.security PROPERTIES LABELS "unit;security" TIMEOUT 600
   SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+
+# The wire contract: every message's round trip, the from_msg refusals, the IDL's names.
+add_executable(common_convert_test test_convert.cpp)
+target_link_libraries(common_convert_test PRIVATE edgefly::convert GTest::gtest_main edgefly_warnings)
+target_compile_definitions(common_convert_test PRIVATE EDGEFLY_IDL_DIR="${PROJECT_SOURCE_DIR}/idl")
+gtest_discover_tests(common_convert_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" LABELS unit)
