@@ -108,8 +108,13 @@ void run(app::Context& ctx, const Config& config) {
   };
   dds::MpcCommandReader cmd_reader(
       p, ctx.topic("mpc/command"), cq, [&](const edgefly::msg::MpcCommand& m, const dds::SampleMeta&) {
-        const TimeNs now = now_wall_ns();
+        // The time is read under the lock, here and in the tick: the relay then never sees a tick
+        // earlier than a command it has already accepted. Read before the lock, a tick could be
+        // judged at a time before the plan it had just been handed (plan start within the early
+        // tolerance of the command's time but not of the tick's): NOMINAL -> FALLBACK -> NOMINAL
+        // within a millisecond, seen at start-up on a loaded host.
         std::lock_guard<std::mutex> lock(mutex);
+        const TimeNs now = now_wall_ns();
         const CommandResult& r = cycle.on_command(m, now);
         if (r.verdict.accepted()) {
           m_accepted.inc();
@@ -160,9 +165,10 @@ void run(app::Context& ctx, const Config& config) {
   bool warned_unmatched = false;
   for (long tick = 0; !ctx.shutdown_requested(); ++tick) {
     loop.wait();
-    const TimeNs now = now_wall_ns();
+    TimeNs now = 0;
     {
       std::lock_guard<std::mutex> lock(mutex);
+      now = now_wall_ns();  // under the lock: see the command reader
       cycle.tick(now);
       if (relay.state() != last_state) {
         ctx.log().info("state {} -> {}{}", to_string(last_state), to_string(relay.state()),

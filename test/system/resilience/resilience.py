@@ -38,6 +38,7 @@ sys.path.insert(0, os.path.join(ROOT, "test", "tools"))
 import stalls  # noqa: E402  the rule that tells a host stall from a fault
 from check_run import check_gaps, check_max_error, check_states, MIN_TRACK_SAMPLES  # noqa: E402
 from run_folder import RunFolder, num  # noqa: E402
+from wire_names import relay_state_names  # noqa: E402
 
 # The suite's stall monitor ($EDGEFLY_STALL_LOG, set by test/tools/timed_test.py), loaded in main().
 MONITOR = None
@@ -54,7 +55,7 @@ METRICS = {"vehicle": PORT_BASE + 1, "reference": PORT_BASE + 2, "mpc": PORT_BAS
 PORT_VARS = {"VEHICLE_PORT": METRICS["vehicle"], "REFERENCE_PORT": METRICS["reference"], "MPC_PORT": METRICS["mpc"],
              "RELAY_PORT": METRICS["relay"], "RECORDER_PORT": METRICS["recorder"], "LINK_PORT": METRICS["link"],
              "MPC_B_METRICS_PORT": METRICS["mpc-b"]}
-STATE_NAMES = ["WAIT", "NOMINAL", "COAST", "FALLBACK", "LAND", "DISARMED"]
+STATE_NAMES = relay_state_names()  # the IDL constants, index = value (test/tools/wire_names.py)
 # Discovery-server ports of this suite: away from the bringup default 11811 and the other tests' 1191x.
 DS_BASE = int(os.environ.get("RESILIENCE_DS_PORT", "11921"))
 

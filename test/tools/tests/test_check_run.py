@@ -52,7 +52,7 @@ def fake_run(duration_s=30.0, gaps=(), empty=False, rms=0.02, states=None, rtt_m
         status.append([t, st, "mpc", i, 0, 0, 0, 0, 0, 0, 5.0])
     write_csv(os.path.join(d, "relay_status.csv"), ["t_s", "state", "active_controller", "accepted", "rejected_stale",
                                                     "rejected_order", "rejected_nonfinite", "rejected_range",
-                                                    "rejected_coverage", "controller_switches", "last_command_age_ms"],
+                                                    "rejected_coverage", "controller_switches", "last_command_rtt_ms"],
               status)
     seq = []
     for r in status:
