@@ -79,7 +79,7 @@ std::vector<Token> tokenize(const std::string& s, const std::string& file) {
       last_token_line = line;
       continue;
     }
-    if (std::string("{};<>,[]").find(c) != std::string::npos) {
+    if (std::string("{};<>,[]=-").find(c) != std::string::npos) {
       out.push_back({Token::kPunct, std::string(1, c), line, false});
       last_token_line = line;
       ++i;
@@ -144,6 +144,14 @@ class Parser {
       ++pos_;
       modules_.push_back(ident("a module name"));
       expect("{");
+      const std::string suffix = "_Constants";
+      const std::string& m = modules_.back();
+      if (m.size() > suffix.size() && m.compare(m.size() - suffix.size(), suffix.size(), suffix) == 0) {
+        const std::string struct_name = m.substr(0, m.size() - suffix.size());
+        modules_.pop_back();  // its constants belong to struct Name of the enclosing module
+        constants_module(struct_name);
+        return;
+      }
       while (!(peek().kind == Token::kPunct && peek().text == "}")) {
         if (peek().kind == Token::kEnd) fail("module '" + modules_.back() + "' is not closed");
         scope_item();
@@ -159,6 +167,46 @@ class Parser {
       return;
     }
     fail("expected 'module' or 'struct' (edgefly's IDL subset: modules, structs, // comments)");
+  }
+
+  // module <Name>_Constants { const T NAME = N; ... };  (rosidl's spelling of a message's constants):
+  // each becomes the .msg constant line "T NAME=N", at the top of struct Name's text (which must
+  // follow in the same scope). Integer values only, as edgefly's constants are.
+  void constants_module(const std::string& struct_name) {
+    const std::string ros_type = ros_type_of(struct_name);
+    std::string& text = constants_[ros_type];
+    int last_line = -1;
+    while (!(peek().kind == Token::kPunct && peek().text == "}")) {
+      if (peek().kind == Token::kEnd) fail("module '" + struct_name + "_Constants' is not closed");
+      if (peek().kind == Token::kComment) {
+        const Token& c = next();
+        if (!c.own_line && c.line == last_line && !text.empty()) {
+          text.pop_back();
+          text += "  # " + c.text + "\n";
+        }
+        continue;
+      }
+      if (ident("'const'") != "const") {
+        --pos_;
+        fail("expected 'const' in module " + struct_name + "_Constants");
+      }
+      std::string seq, dep;
+      const std::string type_name = this->type(seq, dep);
+      if (!seq.empty() || !dep.empty()) fail("a constant must have a primitive type");
+      const std::string name = ident("a constant name");
+      expect("=");
+      std::string value;
+      if (peek().kind == Token::kPunct && peek().text == "-") {
+        ++pos_;
+        value = "-";
+      }
+      value += std::to_string(number("an integer constant value"));
+      last_line = peek().line;
+      expect(";");
+      text += type_name + " " + name + "=" + value + "\n";
+    }
+    expect("}");
+    expect(";");
   }
 
   // "pkg::msg::Name" (or "Name" in the current module) -> "pkg/msg/Name"
@@ -248,6 +296,7 @@ class Parser {
     def.ros_type = ros_type_of(name);
     for (const auto& c : pending_comments_) def.text += c.empty() ? "#\n" : "# " + c + "\n";
     pending_comments_.clear();
+    if (auto it = constants_.find(def.ros_type); it != constants_.end()) def.text += it->second;
     expect("{");
     bool last_was_member = false;
     int last_member_line = -1;
@@ -296,6 +345,7 @@ class Parser {
   std::size_t pos_ = 0;
   std::vector<std::string> modules_;
   std::vector<std::string> pending_comments_;
+  std::map<std::string, std::string> constants_;  // ros_type -> its constant lines
   std::vector<MsgDefinition> out_;
 };
 

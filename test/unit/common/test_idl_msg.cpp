@@ -87,6 +87,34 @@ TEST(IdlMsg, RejectsWhatRos2CannotSay) {
   EXPECT_THROW(parse_idl("module p { module msg {", "e.idl"), std::runtime_error);
 }
 
+// rosidl spells a message's constants as module <Name>_Constants beside struct Name: they become the
+// .msg constant lines "T NAME=N" at the top of Name (trailing comments kept), and nothing else.
+TEST(IdlMsg, ConstantsModuleBecomesConstantLines) {
+  const auto defs = parse_idl(R"(
+module p { module msg {
+  module S_Constants {
+    const octet STATE_A = 0;  // first
+    const octet STATE_B = 1;
+    const long OFFSET = -3;
+  };
+  struct S { octet state; };
+}; };)", "c.idl");
+  ASSERT_EQ(defs.size(), 1u);
+  EXPECT_EQ(defs[0].ros_type, "p/msg/S");
+  EXPECT_EQ(defs[0].text, "uint8 STATE_A=0  # first\nuint8 STATE_B=1\nint32 OFFSET=-3\nuint8 state\n");
+  EXPECT_THROW(parse_idl("module p { module msg { module S_Constants { octet A = 0; }; }; };", "e.idl"),
+               std::runtime_error);  // no 'const'
+  EXPECT_THROW(parse_idl("module p { module msg { module S_Constants { const octet A = x; }; }; };", "e.idl"),
+               std::runtime_error);  // not an integer
+  // The shipped IDL: the relay states and command statuses are in the schemas Foxglove reads.
+  const Schema* status = find_schema("edgefly/msg/RelayStatus");
+  ASSERT_NE(status, nullptr);
+  EXPECT_NE(std::string(status->definition).find("uint8 STATE_FALLBACK=3"), std::string::npos);
+  const Schema* cmd = find_schema("edgefly/msg/MpcCommand");
+  ASSERT_NE(cmd, nullptr);
+  EXPECT_NE(std::string(cmd->definition).find("uint8 STATUS_SAFE_PLAN=2"), std::string::npos);
+}
+
 TEST(IdlMsg, CompleteDefinitionAppendsEachDependencyOnceDepthFirst) {
   const auto all = parse_all(R"(
 module a { module msg {

@@ -107,13 +107,14 @@ TEST(RawSample, ADecoderOfAnotherTypeIsRefused) {
 
 TEST(VehicleTopics, EveryTopicHasItsRos2NameAndSchema) {
   const auto& all = topics::vehicle_topics();
-  ASSERT_EQ(all.size(), 8u);
+  ASSERT_EQ(all.size(), 9u);
   for (const auto& t : all) {
     ASSERT_NE(t.schema, nullptr) << t.name;
     EXPECT_EQ(t.ros_type, t.schema->ros_type);
     EXPECT_GT(t.type.max_size, 4u) << t.name;
   }
   EXPECT_EQ(topics::vehicle_topic("odometry").ros_type, "nav_msgs/msg/Odometry");
+  EXPECT_EQ(topics::vehicle_topic("ground_truth/odometry").ros_type, "nav_msgs/msg/Odometry");
   EXPECT_EQ(topics::vehicle_topic("relay/status").ros_type, "edgefly/msg/RelayStatus");
   EXPECT_EQ(topics::vehicle_topic("relay/status").type.name, "edgefly::msg::RelayStatus");
   EXPECT_EQ(topics::vehicle_topic("command/roll_pitch_yawrate_thrust").ros_type, "mav_msgs/msg/RollPitchYawrateThrust");

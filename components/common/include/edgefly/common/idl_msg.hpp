@@ -5,8 +5,9 @@
 //
 // The parser reads the subset of IDL 4 edgefly's message files use: nested `module`s, one or more
 // `struct`s, members of primitive, `string`, `sequence<T>` / `sequence<T, N>`, scoped struct types
-// and fixed arrays `T name[N]`, `//` comments (kept as `#` comments in the .msg), preprocessor lines
-// (skipped). Anything else is an error naming file:line and the token.
+// and fixed arrays `T name[N]`, integer constants in a `module <Name>_Constants` (rosidl's spelling;
+// .msg lines `T NAME=N` at the top of Name), `//` comments (kept as `#` comments in the .msg),
+// preprocessor lines (skipped). Anything else is an error naming file:line and the token.
 #pragma once
 
 #include <map>
