@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Integration test of edgefly-identify on a real recorded flight (processes over DDS on loopback):
-#   1. fly TRAJECTORY (figure8) with the default model and record it,
+#   1. fly TRAJECTORY (figure8) with the MPC's generic built-in model (bringup/uav1/mpc.yaml without
+#      its identified `model:` block) and record it,
 #   2. identify the model: the fit must converge, lower the 10-step prediction error of vx, vy and
 #      give a config that edgefly-mpc accepts,
 #   3. fly the same trajectory again with the identified config: RMS tracking error after the ramp
@@ -18,23 +19,37 @@ export PATH="$bin:$PATH"
 run_a="it-identify-default-$$"
 run_b="it-identify-identified-$$"
 
-echo "== 1. flight with the default model ($trajectory, ${duration} s)"
+# make_cfg DIR MPC_YAML: a config folder = bringup/uav1 with mpc.yaml replaced (the launch file takes CFG).
+make_cfg() {
+  mkdir -p "$1/uav1"
+  ln -sfn "$root/bringup/urdf" "$1/urdf"
+  for f in bringup/uav1/*.yaml; do
+    [ "$(basename "$f")" = mpc.yaml ] || ln -sfn "$root/$f" "$1/uav1/$(basename "$f")"
+  done
+  cp "$2" "$1/uav1/mpc.yaml"
+}
+# The shipped mpc.yaml carries the identified model already: start from the generic built-in one.
+mkdir -p "runs/$run_a"
+python3 - bringup/uav1/mpc.yaml "runs/$run_a/mpc-generic.yaml" <<'PY'
+import sys, yaml
+c = yaml.safe_load(open(sys.argv[1]))
+assert "model" in c, "bringup/uav1/mpc.yaml has no model block: this test's premise changed"
+del c["model"]
+yaml.safe_dump(c, open(sys.argv[2], "w"), sort_keys=False)
+PY
+make_cfg "runs/$run_a/cfg-generic" "runs/$run_a/mpc-generic.yaml"
+
+echo "== 1. flight with the generic model ($trajectory, ${duration} s)"
 timeout 150 edgefly-launch bringup/launch/loopback.launch.yaml --color never \
-  --var TRAJECTORY="$trajectory" --var DURATION="$duration" --var RUN_NAME="$run_a" --var DS_PORT=11914
+  --var TRAJECTORY="$trajectory" --var DURATION="$duration" --var RUN_NAME="$run_a" --var DS_PORT=11914 \
+  --var CFG="$root/runs/$run_a/cfg-generic/uav1"
 
 echo "== 2. identification"
-"$identify" "runs/$run_a" --base-config bringup/uav1/mpc.yaml --out "runs/$run_a/mpc-identified.yaml" \
+"$identify" "runs/$run_a" --base-config "runs/$run_a/mpc-generic.yaml" --out "runs/$run_a/mpc-identified.yaml" \
   --report-json "runs/$run_a/identify.json"
 edgefly-mpc --config "runs/$run_a/mpc-identified.yaml" --print-config > /dev/null
-
-# A config folder = bringup/uav1 with mpc.yaml replaced (the launch file takes CFG).
 cfg="runs/$run_a/cfg/uav1"
-mkdir -p "$cfg"
-ln -sfn "$root/bringup/urdf" "runs/$run_a/cfg/urdf"
-for f in bringup/uav1/*.yaml; do
-  [ "$(basename "$f")" = mpc.yaml ] || ln -sfn "$root/$f" "$cfg/$(basename "$f")"
-done
-cp "runs/$run_a/mpc-identified.yaml" "$cfg/mpc.yaml"
+make_cfg "runs/$run_a/cfg" "runs/$run_a/mpc-identified.yaml"
 
 echo "== 3. flight with the identified model"
 timeout 150 edgefly-launch bringup/launch/loopback.launch.yaml --color never \

@@ -67,9 +67,13 @@ def cpp_metrics():
                 for d in re.finditer(r"\b%s\s*(?:\(\)\s*const\s*\{\s*return\b|=)([^;]*);" % re.escape(ident), src):
                     e["labels"] |= set(LABEL_IN_CALL.findall(d.group(1)))
         # Constant labels: Registry{{{"component", ...}}} and make_unique<metrics::Registry>({{"vehicle", ...}, ...}).
+        # Or a variable passed in (app.cpp: labels{{"vehicle", ...}, {"component", ...}}; Registry(std::move(labels))).
         for m in re.finditer(r"metrics::Registry(?:>\(|\s+\w+\s*\{)", src):
             chunk = src[m.end():src.find(";", m.end())]
             const |= set(re.findall(r'\{\s*"([a-z_]+)"\s*,', chunk))
+            for ident in set(re.findall(r"\b([a-z_][a-z0-9_]*)\b", re.sub(r'"(\\.|[^"\\])*"', "", chunk))):
+                for d in re.finditer(r"\b%s\s*(?:\{|=)([^;]*);" % re.escape(ident), src):
+                    const |= set(re.findall(r'\{\s*"([a-z_]+)"\s*,', d.group(1)))
     return metrics, const
 
 

@@ -28,7 +28,11 @@
 source "$(dirname "$0")/lib.sh"
 mode="${1:?usage: secure_loop.sh circle|intruders|capture|overhead}"
 duration="${SEC_DURATION:-25}"
-ctl_duration="${SEC_CONTROL_DURATION:-15}"  # the controls' flights: long enough for the intruders' 9 s
+ctl_duration="${SEC_CONTROL_DURATION:-15}"  # the capture controls' flights
+# The intruders' controls fly as long as the secure flight they vouch for ($duration: the intruders
+# get the same window to match and hear in the control as in the negative case). With 15 s (the
+# intruders 9 s) a clean-clone CI run once saw other_ca's odometry reader unmatched after 9 s in the
+# other CA's secure loop although its command writer had matched both readers: cause not found.
 run="sec-$mode-$$"
 
 check_flight() {
@@ -132,7 +136,7 @@ case "$mode" in
 
     echo "control 1: the plain loop (no security) with the unauthenticated intruders"
     loop_pki=none
-    attack_flight "$run-plain" "$ctl_duration" 63 95 "unauth_mpc unauth_vehicle" SECURITY_DIR=none
+    attack_flight "$run-plain" "$duration" 63 95 "unauth_mpc unauth_vehicle" SECURITY_DIR=none
     rogue_wait unauth_mpc unauth_vehicle
     expect_flying "$run-plain"
     expect_heard unauth_mpc ROGUE-unauth "runs/$run-plain/logs/relay.log"
@@ -140,7 +144,7 @@ case "$mode" in
 
     echo "control 2: a secure loop of the other CA, whose rogue role may publish commands"
     loop_pki=$other
-    attack_flight "$run-other" "$ctl_duration" 68 96 "other_ca no_permission" SECURITY_DIR="$other"
+    attack_flight "$run-other" "$duration" 68 96 "other_ca no_permission" SECURITY_DIR="$other"
     rogue_wait other_ca no_permission
     expect_flying "$run-other"
     expect_heard other_ca ROGUE-other-ca "runs/$run-other/logs/relay.log"
