@@ -4,10 +4,8 @@ target_link_libraries(edgefly_mpc_unit_tests PRIVATE edgefly::mpc_core nlohmann_
   GTest::gtest_main edgefly_warnings)
 gtest_discover_tests(edgefly_mpc_unit_tests PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" LABELS unit DISCOVERY_TIMEOUT 30)
 
-# Own binary: it replaces the global operator new to count allocations.
-add_executable(edgefly_mpc_alloc_tests test_no_alloc.cpp)
-target_link_libraries(edgefly_mpc_alloc_tests PRIVATE edgefly::mpc_core GTest::gtest_main edgefly_warnings)
-gtest_discover_tests(edgefly_mpc_alloc_tests PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" LABELS unit DISCOVERY_TIMEOUT 30)
+# The solver and controller step allocate nothing (the shared check: operator new and Eigen's heap).
+edgefly_add_alloc_test(edgefly_mpc_alloc_tests SOURCES test_no_alloc.cpp RECOMPILE edgefly::mpc_core)
 
 # The input gate of edgefly-mpc and edgefly-mpc-fleet: odometry checks by reason, rate limit, RTT filter.
 add_executable(edgefly_mpc_gate_tests test_input_gate.cpp)

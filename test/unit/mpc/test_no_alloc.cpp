@@ -1,4 +1,7 @@
-// The riccati solve and the controller step must not touch the heap: count operator new calls.
+// The riccati solve and the controller step must not touch the heap: operator new calls and Eigen heap
+// use counted by the shared allocation check (test/unit/support/alloc_check.hpp; mpc_core recompiled
+// with EIGEN_RUNTIME_NO_MALLOC by edgefly_add_alloc_test).
+#include "alloc_check.hpp"
 #include "mpc_test_support.hpp"
 
 #include <edgefly/mpc/controller.hpp>
@@ -6,62 +9,35 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
-
-// Replaced global allocation functions (this test binary only).
-void* operator new(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void* operator new(std::size_t size, std::align_val_t al) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  const std::size_t a = static_cast<std::size_t>(al);
-  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size, std::align_val_t al) { return operator new(size, al); }
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"  // GCC cannot see that new uses malloc here
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
+#include <vector>
 
 namespace edgefly::mpc {
 namespace {
+
+namespace alloc = ::edgefly::test;  // the shared allocation check (mpc's own test:: holds the plant)
 
 TEST(MpcRiccatiNoAlloc, SolveDoesNotAllocate) {
   const Params p;
   RiccatiSolver solver(p);
   // Saturated problem first (exercises the active set), then warm-started shifts.
   ProblemData d = test::setpoint_problem(p, test::hover_state({0, 0, 2}), {3.0, -3.0, 4.0}, 0.3);
-  g_allocations = 0;
-  g_counting = true;
-  const SolveStats st = solver.solve(d);
-  for (int i = 0; i < 5; ++i) {
-    d.x0 = solver.states()[1];
-    d.u_prev = solver.inputs()[0];
-    solver.shift(1);
-    solver.solve(d);
+  SolveStats st;
+  alloc::Allocations counted;
+  {
+    const alloc::AllocationScope scope;
+    st = solver.solve(d);
+    for (int i = 0; i < 5; ++i) {
+      d.x0 = solver.states()[1];
+      d.u_prev = solver.inputs()[0];
+      solver.shift(1);
+      solver.solve(d);
+    }
+    counted = scope.counted();
   }
-  g_counting = false;
   EXPECT_TRUE(st.usable);
   EXPECT_GT(st.qp_iterations, st.iterations);  // the active set did change
-  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(counted.operator_new, 0);
+  EXPECT_EQ(counted.eigen, 0);
 }
 
 TEST(MpcRiccatiNoAlloc, ControllerStepDoesNotAllocate) {
@@ -76,12 +52,13 @@ TEST(MpcRiccatiNoAlloc, ControllerStepDoesNotAllocate) {
   for (int i = 0; i < 20; ++i) {
     plant.apply(c.step(plant.odometry(), ref, plant.t_ns, 0.02).plan[0], p.dt_s);
     ref = ref_at(plant.t_ns);  // built outside the counted region
-    g_allocations = 0;
-    g_counting = true;
-    const Result& r = c.step(plant.odometry(), ref, plant.t_ns, 0.02);
-    g_counting = false;
-    total += g_allocations.load();
-    ASSERT_NE(r.status, Status::kSafePlan);
+    Status status;
+    {
+      const alloc::AllocationScope scope;
+      status = c.step(plant.odometry(), ref, plant.t_ns, 0.02).status;
+      total += scope.counted().total();
+    }
+    ASSERT_NE(status, Status::kSafePlan);
   }
   EXPECT_EQ(total, 0);
 }
@@ -91,31 +68,36 @@ TEST(MpcRiccatiNoAlloc, RealTimeIterationDoesNotAllocate) {
   p.scheme = "rti";
   RiccatiSolver solver(p);
   ProblemData d = test::setpoint_problem(p, test::hover_state({0, 0, 2}), {3.0, -3.0, 4.0}, 0.3);
-  g_allocations = 0;
-  g_counting = true;
-  const SolveStats cold = solver.solve(d);  // cold start: iterated to tolerance
-  SolveStats warm;
-  for (int i = 0; i < 5; ++i) {
-    d.x0 = solver.states()[1];
-    d.u_prev = solver.inputs()[0];
-    solver.shift(1);
-    warm = solver.solve(d);
+  SolveStats cold, warm;
+  alloc::Allocations counted;
+  {
+    const alloc::AllocationScope scope;
+    cold = solver.solve(d);  // cold start: iterated to tolerance
+    for (int i = 0; i < 5; ++i) {
+      d.x0 = solver.states()[1];
+      d.u_prev = solver.inputs()[0];
+      solver.shift(1);
+      warm = solver.solve(d);
+    }
+    counted = scope.counted();
   }
-  g_counting = false;
   EXPECT_TRUE(cold.usable && cold.cold_start);
   EXPECT_TRUE(warm.usable && !warm.cold_start);
   EXPECT_EQ(warm.iterations, 1);
-  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(counted.operator_new, 0);
+  EXPECT_EQ(counted.eigen, 0);
 }
 
 // Sanity check that the counter works at all (a test that cannot fail is a defect).
 TEST(MpcRiccatiNoAlloc, CounterSeesAllocations) {
-  g_allocations = 0;
-  g_counting = true;
-  auto* v = new std::vector<double>(100);
-  g_counting = false;
-  delete v;
-  EXPECT_GE(g_allocations.load(), 1);
+  long seen = 0;
+  {
+    const alloc::AllocationScope scope;
+    auto* v = new std::vector<double>(100);
+    seen = scope.counted().operator_new;
+    delete v;
+  }
+  EXPECT_GE(seen, 1);
 }
 
 }  // namespace
