@@ -21,7 +21,15 @@ import { McapIndexedReader, McapStreamReader, McapWriter } from "@mcap/core";
 import { decompress as zstdDecompress } from "fzstd";
 import { TOPICS, decoderFor, eulerZyx, stampNs, readCsv, closeToCsv } from "./mcap_ros2.mjs";
 
-const RELAY_STATES = ["WAIT", "NOMINAL", "COAST", "FALLBACK", "LAND", "DISARMED"];
+// The relay state names from their one definition, the IDL constants RelayStatus_Constants::STATE_*
+// (as test/tools/wire_names.py reads them for Python), index = value.
+const RELAY_STATES = (() => {
+  const idl = fs.readFileSync(new URL("../../idl/edgefly/msg/RelayStatus.idl", import.meta.url), "utf8");
+  const names = [];
+  for (const [, name, value] of idl.matchAll(/const\s+octet\s+STATE_([A-Z_]+)\s*=\s*(\d+)\s*;/g)) names[Number(value)] = name;
+  if (names.length === 0 || names.includes(undefined)) throw new Error("RelayStatus.idl: no STATE_* constants 0..n");
+  return names;
+})();
 
 function fileReadable(file) {
   const fd = fs.openSync(file, "r");
