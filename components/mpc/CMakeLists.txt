@@ -1,5 +1,5 @@
 # edgefly MPC: the core library (model, Eq. 2 problem, riccati and ceres backends, controller,
-# --solve-once, the input gate and what a solve sends) and its benchmark. The DDS node lives in node/ (added by the lead).
+# --solve-once, the input gate and what a solve sends) and its benchmark. The DDS node lives in node/
 add_library(edgefly_mpc_core STATIC
   core/src/params.cpp
   core/src/problem.cpp
