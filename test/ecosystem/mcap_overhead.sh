@@ -4,7 +4,7 @@
 # and duration, in one window. Per flight: the loop's RTT median and the MPC process's CPU (the
 # recorder's summary.json), and the recorder process's own CPU (utime + stime from /proc over the
 # flight). Prints each flight and the medians per mode; writes mcap_overhead.json beside the runs.
-#   flock /tmp/edgefly-flight.lock test/ecosystem/mcap_overhead.sh [--pairs 3] [--duration 20]
+#   test/ecosystem/mcap_overhead.sh [--pairs 3] [--duration 20]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 bin="${EDGEFLY_BIN:-$root/build/bin}"
