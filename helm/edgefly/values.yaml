@@ -119,6 +119,11 @@ mpc:
   standbyMetricsPortOffset: 100
   # -- Keep replicas a and b on different worker nodes: preferred (best effort) or required.
   standbyAntiAffinity: preferred
+  # -- Config file in the image loaded before /etc/edgefly/mpc.yaml (mpc.config overrides it): the
+  # shipped vehicle's MPC config, bringup/uav1/mpc.yaml, with the model identified for the simulated
+  # Firefly that simulation.statePublisher flies (docs/identify.md). Another airframe: set
+  # mpc.config.model, or "" to start from the MPC's built-in generic model.
+  baseConfig: /opt/edgefly/share/edgefly/bringup/uav1/mpc.yaml
   # -- Contents of /etc/edgefly/mpc.yaml (edgefly-mpc's config; keys: edgefly-mpc --print-keys).
   config:
     # -- Log level of the MPC.

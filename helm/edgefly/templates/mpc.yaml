@@ -91,6 +91,10 @@ spec:
           imagePullPolicy: {{ $root.Values.image.pullPolicy }}
           command:
             - edgefly-mpc
+            {{- with $mpc.baseConfig }}
+            - --config
+            - {{ . | quote }}
+            {{- end }}
             - --config
             - /etc/edgefly/mpc.yaml
             - --namespace

@@ -221,9 +221,10 @@ def check_scenario(name, files):
             cmd = c["command"]
             port = vv["metricsPort"] + idx * v["mpc"]["standbyMetricsPortOffset"]
             ports_seen.add(port)
-            want = ["edgefly-mpc", "--config", "/etc/edgefly/mpc.yaml", "--namespace", veh,
+            base = ["--config", v["mpc"]["baseConfig"]] if v["mpc"].get("baseConfig") else []
+            want = ["edgefly-mpc"] + base + ["--config", "/etc/edgefly/mpc.yaml", "--namespace", veh,
                     "--metrics-port", str(port), "--set", "metrics.bind=0.0.0.0"]
-            check(cmd[:9] == want, "%s %s: command %s" % (name, n, " ".join(want)))
+            check(cmd[:len(want)] == want, "%s %s: command %s" % (name, n, " ".join(want)))
             cid = next((a.split("=", 1)[1] for a in cmd if a.startswith("controller_id=")), None)
             ids.append(cid)
             st = [a for a in cmd if a.startswith(v["mpc"]["ownershipStrengthKey"] + "=")]
