@@ -28,7 +28,13 @@ done
 # hide which step it plays. For the same reason the slew limits are lifted: the relay's output is
 # the played plan step itself (the unit tests RelayPlayback.* check the playback with them too).
 cp bringup/profiles/paper/reference_generator.yaml "$cfg/"
+# The relay ticks at 250 Hz, not at the plans' 100 Hz: at 100 Hz its tick keeps one phase to the
+# plans' arrival for the whole flight, and when that phase falls within a millisecond of an arrival
+# (about a third of flights) almost no tick is more than 1 ms after the newest plan, so the check below
+# had 3 to 27 ticks to judge (CI, stop 21). At 250 Hz the ticks take five phases 2 ms apart in every
+# 20 ms, and at least three of them are 1-8 ms after an arrival, whatever the offset.
 cat >> "$cfg/command_relay.yaml" <<'EOF'
+rate_hz: 250
 vehicle: {tilt_rate_rad_s: 1000.0, thrust_rate_mps3: 100000.0}
 EOF
 cat > "$cfg/link_emulator.yaml" <<'EOF'
@@ -73,6 +79,7 @@ def step0_share(flight):
     t_status = [s[0] for s in status]
     t_first = next(t for t, s in status if s == "NOMINAL")
     n = hit = 0
+    ages = []
     for r in rows(flight, "attitude_command.csv"):
         t = float(r["t_s"])
         i = bisect.bisect_right(t_status, t) - 1
@@ -83,11 +90,20 @@ def step0_share(flight):
         # Only ticks within 1-8 ms of the newest plan's arrival (recorder clock): there on_arrival must
         # play step 0 (a tick 10 ms or more after it plays step 1, as it should, when the next command
         # is late under load).
-        if not cands or not 0.001 <= t - cands[-1][0] <= 0.008:
+        if not cands:
+            continue
+        age = t - cands[-1][0]
+        ages.append(age)
+        if not 0.001 <= age <= 0.008:
             continue
         n += 1
         roll, pitch = float(r["roll_rad"]), float(r["pitch_rad"])
         hit += any(abs(roll - c[1]) < 1e-5 and abs(pitch - c[2]) < 1e-5 for c in cands)
+    if n <= 200:  # say why there was little to judge: where the ticks fell after the newest plan
+        hist = [0] * 11
+        for a in ages:
+            hist[min(10, max(0, int(a * 1e3)))] += 1
+        print(f"  {flight}: ticks by ms after the newest plan (0..9, >=10): {hist}")
     return hit / n if n else float("nan"), n
 
 
@@ -106,10 +122,10 @@ check("largest delay compensation of any command [s]", max(d), max(d) == 0.0, "=
 rtt = summary("edge-nocomp")["timing"]["rtt_ms"]["median"]
 check("RTT median [ms]", round(rtt, 1), rtt >= 80, ">= 80: the 40 + 40 ms link is in the loop")
 share, n = step0_share("edge-nocomp")
-check(f"relay outputs that are step 0 of the newest plan (of {n})", round(share, 3), n > 50 and share >= 0.95, ">= 0.95")
+check(f"relay outputs that are step 0 of the newest plan (of {n})", round(share, 3), n > 200 and share >= 0.95, "n > 200, >= 0.95")
 print("timed-nocomp (positive control of the playback check)")
 share_t, n_t = step0_share("timed-nocomp")
-check(f"relay outputs that are step 0 of the newest plan (of {n_t})", round(share_t, 3), n_t > 50 and share_t <= 0.2,
+check(f"relay outputs that are step 0 of the newest plan (of {n_t})", round(share_t, 3), n_t > 200 and share_t <= 0.2,
       "<= 0.2: timed playback plays step ~RTT/dt")
 print("edge-comp (positive control of the MPC check)")
 dc = delay_comp("edge-comp")
