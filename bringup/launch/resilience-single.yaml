@@ -33,7 +33,8 @@ processes:
     after: [discovery0, discovery1]
     ready: {http: "http://127.0.0.1:${VEHICLE_PORT}/healthz"}
   - name: mpc
-    command: [edgefly-mpc, --metrics-port, "${MPC_PORT}", --config, "${CFG}/mpc.yaml", --set, "${MPC_SET}"]
+    command: [edgefly-mpc, --metrics-port, "${MPC_PORT}", --config, "${CFG}/mpc.yaml", --set, "${MPC_SET}",
+              --set, timing.clocks=synchronized]  # one host: the rogue's future-stamped odometry is refused
     after: [discovery0, discovery1]
     ready: {http: "http://127.0.0.1:${MPC_PORT}/healthz"}
     restart: on-failure

@@ -70,8 +70,11 @@ TEST(RogueOdometry, BothMpcsRefuseTheSameRogueSamplesByReasonAndSolveTheGenuine)
   const std::string pid = std::to_string(getpid());
   const std::string ns = "rogue" + pid + "v1";  // the fleet's namespace_prefix + vehicle 1
   const std::string domain = std::to_string(40 + getpid() % 50);
+  // One host, one clock: declared synchronized, so the future and stale checks are on (issue 16: they
+  // are off with the default independent clocks).
   const std::vector<std::string> dds = {"--domain-id", domain, "--set", "dds.discovery=simple",
-                                        "--set", "dds.interfaces=127.0.0.1", "--log-level", "warn"};
+                                        "--set", "dds.interfaces=127.0.0.1", "--set", "timing.clocks=synchronized",
+                                        "--log-level", "warn"};
   Mpc single{"edgefly-mpc", edgefly::test::free_port(), nullptr};
   Mpc fleet{"edgefly-mpc-fleet", edgefly::test::free_port(), nullptr};
   {

@@ -10,6 +10,8 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <stdexcept>
+#include <string>
 
 namespace edgefly::mpc {
 namespace {
@@ -25,8 +27,14 @@ OdometrySample sample(TimeNs stamp_ns) {
   return s;
 }
 
+GateParams synchronized() {
+  GateParams p;
+  p.clocks = "synchronized";
+  return p;
+}
+
 TEST(MpcInputGate, RefusesEachRogueKindByReasonAndAcceptsTheGenuineStream) {
-  InputGate gate{GateParams{}};
+  InputGate gate{synchronized()};
   TimeNs t = kT0;
   // Genuine samples, 10 ms apart, received 1 ms after their stamp: all accepted.
   for (int i = 0; i < 10; ++i, t += 10 * kMs) EXPECT_FALSE(gate.check_odometry(true, sample(t), t + kMs)) << i;
@@ -62,7 +70,7 @@ TEST(MpcInputGate, RefusesEachRogueKindByReasonAndAcceptsTheGenuineStream) {
 }
 
 TEST(MpcInputGate, DescribesARefusalWithItsValueAndKey) {
-  InputGate gate{GateParams{}};
+  InputGate gate{synchronized()};
   OdometrySample far = sample(kT0);
   far.p_W.x() = -3e4;
   ASSERT_EQ(gate.check_odometry(true, far, kT0), OdomReject::kRange);
@@ -73,7 +81,7 @@ TEST(MpcInputGate, DescribesARefusalWithItsValueAndKey) {
 }
 
 TEST(MpcInputGate, CrossClockChecksCanBeSwitchedOff) {
-  GateParams p;
+  GateParams p = synchronized();
   p.max_odom_age_s = 0.0;
   p.max_odom_future_s = 0.0;
   InputGate gate(p);
@@ -82,6 +90,51 @@ TEST(MpcInputGate, CrossClockChecksCanBeSwitchedOff) {
   EXPECT_FALSE(gate.check_odometry(true, sample(kT0 + 10 * kMs), kT0 - 3600'000 * kMs));
   EXPECT_EQ(gate.check_odometry(true, sample(kT0 + 10 * kMs), kT0), OdomReject::kOrder);
   EXPECT_EQ(gate.rejected().total(), 1u);
+}
+
+// Issue 16: two hosts, two clocks. With the default independent clocks a robot clock that is 5 s
+// ahead, an hour behind or drifting never makes a genuine sample stale or future; the order check
+// still judges the stamps. The same samples with synchronized declared are refused (the control).
+TEST(MpcInputGateClocks, IndependentClocksJudgeNoAgeAcrossThem) {
+  ASSERT_EQ(GateParams{}.clocks, "independent");
+  for (const TimeNs offset : {5'000 * kMs, -3'600'000 * kMs, 600 * kMs}) {
+    InputGate independent{GateParams{}};
+    InputGate declared{synchronized()};
+    EXPECT_FALSE(independent.clocks_synchronized());
+    EXPECT_TRUE(declared.clocks_synchronized());
+    for (int i = 0; i < 50; ++i) {
+      const TimeNs robot = kT0 + offset + i * 10 * kMs, edge = kT0 + i * 10 * kMs + kMs;
+      EXPECT_FALSE(independent.check_odometry(true, sample(robot), edge)) << offset << " " << i;
+      EXPECT_TRUE(declared.check_odometry(true, sample(robot), edge).has_value()) << offset << " " << i;
+    }
+    EXPECT_EQ(independent.rejected().total(), 0u);
+    EXPECT_EQ(declared.rejected().total(), 50u);
+    EXPECT_EQ(declared.rejected(offset > 0 ? OdomReject::kFuture : OdomReject::kStale), 50u);
+    // Order is still judged on the robot's stamps alone.
+    EXPECT_EQ(independent.check_odometry(true, sample(kT0 + offset), kT0 + kMs), OdomReject::kOrder);
+  }
+}
+
+TEST(MpcInputGateClocks, NoCrossClockDelayBeforeTheRelaysRtts) {
+  // Feedback before the RTT filter's minimum count: 0 with independent clocks (no "edge now minus
+  // robot stamp", wrong by the offset), NaN (the odometry's age) only when synchronized.
+  InputGate independent{GateParams{}};
+  EXPECT_DOUBLE_EQ(independent.delay_s(), 0.0);
+  InputGate declared{synchronized()};
+  EXPECT_TRUE(std::isnan(declared.delay_s()));
+  for (int i = 0; i < 5; ++i) independent.on_rtt_ms(2.0);
+  EXPECT_DOUBLE_EQ(independent.delay_s(), 0.002);  // the relay's RTTs, on the robot clock alone
+  // odom_age needs both clocks: refused with independent ones, with the fix in the message.
+  GateParams p;
+  p.delay_source = "odom_age";
+  try {
+    InputGate g{p};
+    ADD_FAILURE() << "odom_age accepted with independent clocks";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("timing.clocks=synchronized"), std::string::npos) << e.what();
+  }
+  p.clocks = "synchronised";  // not a value
+  EXPECT_THROW(InputGate{p}, std::invalid_argument);
 }
 
 /// Solves of a stream of n samples at rate_hz (stamps jittered uniformly by +-jitter_ms).
@@ -182,6 +235,7 @@ TEST(MpcInputGateDelay, FollowsDelaySource) {
   p.fixed_delay_s = 0.02;
   EXPECT_DOUBLE_EQ(InputGate(p).delay_s(), 0.02);
   p.delay_source = "odom_age";
+  p.clocks = "synchronized";
   EXPECT_TRUE(std::isnan(InputGate(p).delay_s()));
   p.delay_source = "feedback";
   InputGate gate(p);

@@ -61,7 +61,9 @@ struct Loop {
 TEST(MpcCycle, RefusesTheRogueOdometryByReasonAndSolvesTheGenuine) {
   metrics::Registry registry;
   Loop loop;
-  MpcCycle cycle(loop.p, GateParams{}, CycleOptions{"mpc-a", 1, 1}, registry, "vehicle=\"uav7\"");
+  GateParams synchronized;
+  synchronized.clocks = "synchronized";  // the future and stale checks compare the two clocks
+  MpcCycle cycle(loop.p, synchronized, CycleOptions{"mpc-a", 1, 1}, registry, "vehicle=\"uav7\"");
   const ReferencePreview preview = loop.preview();
   cycle.commit_reference(cycle.convert_reference(loop.reference(preview)));
 

@@ -17,17 +17,25 @@ void bind(params::Table& t, GateParams& p) {
         "samples: edgefly_mpc_rate_skipped_total). Solves are triggered by odometry arrival",
         1.0, 1000.0);
   t.add("max_odom_age_s", &p.max_odom_age_s,
-        "odometry older than this on the edge clock is stale and rejected (0 = off; needs synchronised clocks)", 0.0,
-        10.0);
+        "odometry older than this on the edge clock is stale and rejected (0 = off; only with timing.clocks "
+        "synchronized: it compares the robot's stamp with the edge clock)",
+        0.0, 10.0);
   t.add("max_odom_future_s", &p.max_odom_future_s,
-        "odometry stamped further ahead of the edge clock is rejected (0 = off; needs synchronised clocks)", 0.0, 10.0);
+        "odometry stamped further ahead of the edge clock is rejected (0 = off; only with timing.clocks synchronized)",
+        0.0, 10.0);
   t.add("odom_max_position_m", &p.odom_max_position_m, "odometry with |x|, |y| or |z| above this is rejected (range)",
         1.0, 1e9);
   t.add("odom_max_speed_mps", &p.odom_max_speed_mps, "odometry with |v_W| above this is rejected (range)", 0.1, 1e6);
   t.add("delay_source", &p.delay_source,
-        "delay compensation horizon: feedback (the relay's measured RTT), odom_age (one clock), fixed",
+        "delay compensation horizon: feedback (the relay's measured RTT), odom_age (edge now minus the odometry "
+        "stamp: needs timing.clocks synchronized), fixed",
         {"feedback", "odom_age", "fixed"});
   t.add("fixed_delay_s", &p.fixed_delay_s, "delay used with delay_source fixed", 0.0, 1.0);
+  t.add("timing.clocks", &p.clocks,
+        "robot and edge clocks: independent (two hosts, the default: every age is judged on one clock, "
+        "max_odom_age_s / max_odom_future_s are off, no delay before the relay's first RTTs) or synchronized "
+        "(one host, or chrony/PTP across hosts: the cross-clock checks are on)",
+        {"independent", "synchronized"});
 }
 
 const char* to_string(OdomReject r) {
@@ -48,12 +56,20 @@ InputGate::InputGate(const GateParams& params)
   else if (params.delay_source == "fixed") delay_ = Delay::kFixed;
   else
     throw std::invalid_argument("delay_source: '" + params.delay_source + "' is not feedback, odom_age or fixed");
+  if (params.clocks == "synchronized") synchronized_ = true;
+  else if (params.clocks != "independent")
+    throw std::invalid_argument("timing.clocks: '" + params.clocks + "' is not independent or synchronized");
+  if (delay_ == Delay::kOdomAge && !synchronized_)
+    throw std::invalid_argument(
+        "delay_source: odom_age compares the robot's stamp with the edge clock; set timing.clocks=synchronized "
+        "(only if they are: one host, chrony or PTP) or use delay_source feedback");
   if (!(params.rate_hz > 0.0) || !std::isfinite(params.rate_hz))
     throw std::invalid_argument("rate_hz: " + std::to_string(params.rate_hz) + " must be a positive number");
 }
 
 InputGate::ClockChecks InputGate::cross_clock(TimeNs stamp_robot_ns, TimeNs receive_edge_ns) const {
   ClockChecks c;
+  if (!synchronized_) return c;  // two unrelated clocks: their difference says nothing about age
   const double ahead_s = ns_to_s(stamp_robot_ns - receive_edge_ns);
   c.future = params_.max_odom_future_s > 0 && ahead_s > params_.max_odom_future_s;
   c.stale = params_.max_odom_age_s > 0 && -ahead_s > params_.max_odom_age_s;
@@ -152,7 +168,10 @@ void InputGate::on_rtt_ms(double rtt_ms) { rtt_.add(rtt_ms * 1e-3); }
 double InputGate::delay_s() const {
   switch (delay_) {
     case Delay::kFixed: return params_.fixed_delay_s;
-    case Delay::kFeedback: return rtt_.estimate();
+    case Delay::kFeedback: {
+      const double d = rtt_.estimate();
+      return std::isfinite(d) || synchronized_ ? d : 0.0;
+    }
     case Delay::kOdomAge: break;
   }
   return NAN;

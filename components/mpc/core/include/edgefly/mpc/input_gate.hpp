@@ -7,14 +7,18 @@
 //                implausible (a plan solved from it is within the input limits: the relay could not
 //                tell it from a good one)
 //     future     stamped more than max_odom_future_s ahead of the edge clock (one such sample would
-//                make every genuine sample after it "out of order")
+//                make every genuine sample after it "out of order"); only with timing.clocks synchronized
 //     order      stamp not newer than the last accepted (duplicates, reordering, replays)
-//     stale      older than max_odom_age_s on the edge clock
+//     stale      older than max_odom_age_s on the edge clock; only with timing.clocks synchronized
 //   The rate limit: at most rate_hz solves, on the odometry stamps (solve_due: a token bucket).
 //   The delay to compensate: delay_source, with the relay's measured RTTs through RttFilter.
 // Clocks: an odometry stamp is on the robot's clock, its receive time on the edge's. Order and rate
-// use the stamps alone; only cross_clock() compares the two clocks (future, stale). That is the one
-// place to change when the clocks are not synchronised (issue 16: ages on one clock at a time).
+// use the stamps alone; only cross_clock() compares the two clocks (future, stale), and only when the
+// operator declares them synchronised (timing.clocks synchronized: one host, chrony or PTP). With
+// independent clocks (the default: robot and edge are two machines) a robot clock offset of any size
+// must not reject a sample, so those two checks are off, and the delay to compensate never falls
+// back to "edge now minus robot stamp" (wrong by the offset): until the relay's first RTTs arrive
+// it is 0 (issue 16: ages on one clock at a time; the relay judges ages on the robot clock).
 // Not thread-safe: the caller serialises (edgefly-mpc holds its input mutex, the fleet its slot's).
 #pragma once
 
@@ -41,6 +45,7 @@ struct GateParams {
   double odom_max_speed_mps = 100.0;   // |v_W| beyond this: implausible
   std::string delay_source = "feedback";  // feedback (the relay's measured RTT), odom_age, fixed
   double fixed_delay_s = 0.0;          // with delay_source fixed
+  std::string clocks = "independent";  // timing.clocks: independent | synchronized (robot vs edge clock)
 };
 
 /// Declares the gate's keys (default = the field's value, range, help).
@@ -57,7 +62,8 @@ class InputGate {
   /// Solves the rate limit's bucket holds: 2 absorbs stamp jitter up to half a period either way.
   static constexpr int kRateBurst = 2;
 
-  /// Throws std::invalid_argument for a delay_source other than feedback, odom_age, fixed.
+  /// Throws std::invalid_argument for a delay_source other than feedback, odom_age, fixed, a clocks
+  /// other than independent, synchronized, and delay_source odom_age with independent clocks.
   explicit InputGate(const GateParams& params);
 
   /// Judges one odometry sample: `finite` is convert::from_msg's verdict on it, `s` the converted
@@ -80,9 +86,12 @@ class InputGate {
   /// negative values are ignored.
   void on_rtt_ms(double rtt_ms);
   /// [s] The delay to compensate per delay_source: fixed_delay_s, the RTT filter's estimate
-  /// (feedback; NaN until RttFilter's minimum count), or NaN (odom_age). NaN makes the controller use
-  /// the odometry's age on the edge clock.
+  /// (feedback), or NaN (odom_age). Before RttFilter's minimum count, feedback gives NaN with
+  /// synchronised clocks (NaN makes the controller use the odometry's age on the edge clock) and 0
+  /// with independent clocks (that age would be off by the clock offset).
   double delay_s() const;
+  /// True with timing.clocks synchronized: the cross-clock checks are on.
+  bool clocks_synchronized() const { return synchronized_; }
 
   const OdomRejections& rejected() const { return rejected_; }
   std::uint64_t rejected(OdomReject r) const;
@@ -104,6 +113,7 @@ class InputGate {
 
   GateParams params_;
   Delay delay_;
+  bool synchronized_ = false;
   TimeNs period_ns_;
   RttFilter rtt_;
   OdomRejections rejected_;
