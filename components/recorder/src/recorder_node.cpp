@@ -62,7 +62,11 @@ std::vector<std::string> split(const std::string& s, char sep) {
 /// A CSV file written as samples arrive (each line complete, so a killed run still leaves data).
 class Csv {
  public:
-  Csv(const std::filesystem::path& path, const std::string& header) : out_(path) { out_ << header << "\n"; }
+  // 12 significant digits: an hour's clock offset in ms (-3600000.123) keeps its microseconds.
+  Csv(const std::filesystem::path& path, const std::string& header) : out_(path) {
+    out_.precision(12);
+    out_ << header << "\n";
+  }
   template <class... T>
   void row(const T&... v) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -95,6 +99,7 @@ struct RecorderNode::Impl {
   std::map<TimeNs, Eigen::Vector3d> ref;                 // newest preview value per time
   TimeNs first_ref_ns = 0;
   std::vector<double> rtt, ttre, exec, tter, solve;
+  std::uint64_t split_exact = 0, split_estimated = 0;  // loop-timing samples by offset_exact
   std::vector<TimeNs> timing_arrivals;
   std::set<std::pair<std::string, std::uint64_t>> commands_seen, timed_commands;
   std::map<std::string, std::uint64_t> status_counts;
@@ -181,7 +186,8 @@ struct RecorderNode::Impl {
                                        "rejected_nonfinite,rejected_range,rejected_coverage,controller_switches,last_command_rtt_ms");
     diag_csv = std::make_unique<Csv>(dir / "mpc_diagnostics.csv",
                                      "t_s,controller,backend,seq,status,iterations,cost,solve_time_us,max_defect,"
-                                     "odom_rejected_nonfinite,odom_rejected_stale,odom_rejected_order,solver_failures");
+                                     "odom_rejected_nonfinite,odom_rejected_stale,odom_rejected_order,solver_failures,"
+                                     "odom_rejected_future");
     att_csv = std::make_unique<Csv>(dir / "attitude_command.csv", "t_s,roll_rad,pitch_rad,yaw_rate_rad_s,thrust_n");
     cpu_csv = std::make_unique<Csv>(dir / "cpu.csv", "t_s,source,us_pct,sy_pct");
 
@@ -257,6 +263,7 @@ struct RecorderNode::Impl {
           exec.push_back(m.t_exec_ms());
           tter.push_back(m.t_tter_ms());
           solve.push_back(m.solve_ms());
+          (m.offset_exact() ? split_exact : split_estimated)++;
           timing_arrivals.push_back(convert::from_msg_time(m.header().stamp()));
         });
     status_reader = subscribe<edgefly::msg::RelayStatus, edgefly::msg::RelayStatusPubSubType>(
@@ -280,7 +287,7 @@ struct RecorderNode::Impl {
           diag_csv->row(rel_s(convert::from_msg_time(m.header().stamp())), m.controller_id(), m.backend(), m.seq(),
                         int(m.status()), m.iterations(), m.cost(), m.solve_time_us(), m.max_defect(),
                         m.odom_rejected_nonfinite(), m.odom_rejected_stale(), m.odom_rejected_order(),
-                        m.solver_failures());
+                        m.solver_failures(), m.odom_rejected_future());
           std::lock_guard<std::mutex> lock(mutex);
           auto& span = solve_span[m.controller_id()];  // the replica's cumulative solve counter
           if (span.first == 0) span.first = m.solves();
@@ -376,6 +383,12 @@ struct RecorderNode::Impl {
                    {"solve_ms", stats_json(summarize(solve))},
                    {"commands_seen", chain.commands}, {"commands_timed", chain.complete},
                    {"complete_chain_fraction", chain.fraction}};
+    // How T_ttre / T_tter were split (the relay's timing.clocks, or one host): exact, or an NTP-style
+    // estimate that puts half of any asymmetry of the link on each leg.
+    j["timing"]["split"] = {{"exact_samples", split_exact}, {"estimated_samples", split_estimated},
+                            {"label", split_estimated == 0 ? (split_exact == 0 ? "none" : "exact (one clock)")
+                                      : split_exact == 0 ? "estimated, assumes a symmetric link"
+                                                         : "mixed: estimated samples assume a symmetric link"}};
     nlohmann::json relay;
     relay["states_visited"] = std::vector<std::string>(states_visited.begin(), states_visited.end());
     relay["state_sequence"] = state_sequence;

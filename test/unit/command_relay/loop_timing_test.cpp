@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 namespace edgefly::relay {
@@ -39,6 +40,41 @@ TEST(CommandRelayTiming, SameHostSplitIsExact) {
   EXPECT_NEAR(s.solve_ms, 8.05, 1e-9);
   EXPECT_EQ(s.controller_id, "mpc-a");
   EXPECT_EQ(s.seq, 1u);
+}
+
+TEST(CommandRelayTiming, DeclaredSynchronizedClocksSplitExactlyAcrossHosts) {
+  // timing.clocks synchronized (chrony/PTP): another host, yet the one-way times are measured directly,
+  // the asymmetric 14.2 / 17.6 ms included. The same exchange with independent clocks is estimated
+  // (the control: half the asymmetry lands on each leg).
+  LoopTimingEstimator declared(42, 10, true), independent(42, 10);
+  const auto [c, t4] = exchange(1, 1'000 * kMs, 14'200 * kUs, 16'100 * kUs, 17'600 * kUs, 0, 7);
+  const LoopTimingSample s = declared.on_command(c, t4);
+  EXPECT_TRUE(s.offset_exact);
+  EXPECT_EQ(s.clock_offset_ms, 0.0);
+  EXPECT_NEAR(s.t_ttre_ms, 14.2, 1e-9);
+  EXPECT_NEAR(s.t_tter_ms, 17.6, 1e-9);
+  const LoopTimingSample e = independent.on_command(c, t4);
+  EXPECT_FALSE(e.offset_exact);
+  EXPECT_NEAR(e.t_ttre_ms, 15.9, 1e-9);  // (14.2 + 17.6) / 2: the symmetric-link estimate
+  EXPECT_NEAR(e.t_tter_ms, 15.9, 1e-9);
+}
+
+TEST(CommandRelayTiming, TracksAnHourOffsetDriftingAt200Ppm) {
+  // The robot clock an hour behind and 200 ppm fast (the clock-offset system test's case): with a
+  // 100-sample (1 s) window the estimate follows the drift within 1 ms at every sample.
+  LoopTimingEstimator est(1, 100);
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<TimeNs> jitter(0, 300 * kUs);
+  for (int i = 0; i < 3000; ++i) {  // 30 s at 100 Hz
+    const TimeNs real_t1 = 1'700'000'000'000'000'000 + i * 10 * kMs;
+    const double elapsed_s = i * 0.01;
+    // edge minus robot = -(offset + drift * elapsed)
+    const TimeNs offset = 3'600'000 * kMs - static_cast<TimeNs>(std::llround(200e-6 * elapsed_s * 1e9));
+    const auto [c, t4] = exchange(static_cast<std::uint64_t>(i + 1), real_t1 - offset, 250 * kUs + jitter(rng),
+                                  120 * kUs, 250 * kUs + jitter(rng), offset, 2);
+    const LoopTimingSample s = est.on_command(c, t4);
+    ASSERT_NEAR(s.clock_offset_ms, ns_to_s(offset) * 1e3, 1.0) << i;
+  }
 }
 
 TEST(CommandRelayTiming, HostIdZeroNeverCountsAsSameHost) {

@@ -9,8 +9,8 @@ namespace {
 double ms(TimeNs t_ns) { return static_cast<double>(t_ns) * 1e-6; }
 }  // namespace
 
-LoopTimingEstimator::LoopTimingEstimator(std::uint64_t own_host_id, int window)
-    : own_host_id_(own_host_id), window_(static_cast<std::size_t>(std::max(window, 1))) {}
+LoopTimingEstimator::LoopTimingEstimator(std::uint64_t own_host_id, int window, bool clocks_synchronized)
+    : own_host_id_(own_host_id), window_(static_cast<std::size_t>(std::max(window, 1))), synchronized_(clocks_synchronized) {}
 
 LoopTimingSample LoopTimingEstimator::on_command(const MpcCommand& cmd, TimeNs receive_ns) {
   LoopTimingSample s;
@@ -31,7 +31,7 @@ void LoopTimingEstimator::on_command(const MpcCommand& cmd, TimeNs receive_ns, L
 
   TimeNs offset = 0;
   s.offset_exact = false;
-  if (own_host_id_ != 0 && cmd.edge_host_id == own_host_id_) {
+  if (synchronized_ || (own_host_id_ != 0 && cmd.edge_host_id == own_host_id_)) {
     s.offset_exact = true;
   } else {
     const TimeNs a = t2 - t1, b = t3 - t4;  // each = offset +- one travel time

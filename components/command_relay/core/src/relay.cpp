@@ -47,7 +47,7 @@ Relay::Relay(const Params& params, std::uint64_t own_host_id)
       fallback_timeout_ns_(to_ns(params.failsafe.fallback_timeout_s)),
       odom_max_age_ns_(to_ns(params.odometry.max_age_s)),
       validator_(validation_limits(params)),
-      timing_(own_host_id, params.timing.offset_window),
+      timing_(own_host_id, params.timing.offset_window, params.timing.clocks == "synchronized"),
       limiter_(input_limits(params)),
       gains_{params.fallback.kp_xy, params.fallback.kd_xy, params.fallback.kp_z, params.fallback.kd_z,
              params.fallback.kp_yaw, params.fallback.max_accel_xy_mps2},

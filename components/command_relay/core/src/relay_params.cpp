@@ -60,6 +60,11 @@ void bind(params::Table& t, Params& p) {
         "fraction of hover thrust in LAND without odometry (level attitude)", 0.5, 1.0);
   t.add("odometry.max_age_s", &p.odometry.max_age_s, "[s] older odometry is not used by FALLBACK/LAND", 1e-3, 10.0);
   t.add("timing.offset_window", &p.timing.offset_window, "samples of the minimum-delay clock-offset filter", 1, 100000);
+  t.add("timing.clocks", &p.timing.clocks,
+        "robot and edge clocks: independent (default; the T_ttre/T_tter split is estimated, assumes a symmetric "
+        "link, except with the edge on this host, detected by boot id: exact) or synchronized (chrony/PTP across "
+        "hosts: the one-way times are measured directly)",
+        {"independent", "synchronized"});
   t.rule([&p]() -> std::optional<std::string> {
     const auto errors = validate(p);
     if (errors.empty()) return std::nullopt;
@@ -95,6 +100,8 @@ std::vector<std::string> validate(const Params& p) {
     e.push_back("validation.max_plan_steps=" + std::to_string(p.validation.max_plan_steps) + ": outside [1, 400] (the IDL bound)");
   if (p.failsafe.recover_count < 1)
     e.push_back("failsafe.recover_count=" + std::to_string(p.failsafe.recover_count) + ": must be >= 1");
+  if (p.timing.clocks != "independent" && p.timing.clocks != "synchronized")
+    e.push_back("timing.clocks=" + p.timing.clocks + ": must be independent or synchronized");
   if (p.timing.offset_window < 1)
     e.push_back("timing.offset_window=" + std::to_string(p.timing.offset_window) + ": must be >= 1");
   if (!e.empty()) return e;

@@ -19,7 +19,9 @@ namespace edgefly::relay {
 /// t3 edge send, t4 relay receive.
 class LoopTimingEstimator {
  public:
-  LoopTimingEstimator(std::uint64_t own_host_id, int window);
+  /// clocks_synchronized: the operator declares the two clocks synchronised (timing.clocks
+  /// synchronized): every split is exact with offset 0, whatever the host.
+  LoopTimingEstimator(std::uint64_t own_host_id, int window, bool clocks_synchronized = false);
 
   /// The timing of one command received at receive_ns (robot clock), into `out` (reused: no
   /// allocation once its controller id has the capacity).
@@ -39,6 +41,7 @@ class LoopTimingEstimator {
   };
   std::uint64_t own_host_id_;
   std::size_t window_;
+  bool synchronized_;
   std::unordered_map<std::uint64_t, Window> windows_;  // by edge_host_id: each edge has its own clock
 };
 

@@ -60,6 +60,10 @@ struct Params {
   } odometry;
   struct Timing {
     int offset_window = 100;           // samples in the minimum-delay clock-offset filter (1 s at 100 Hz)
+    // independent: the T_ttre / T_tter split is estimated (NTP-style, assumes a symmetric link) unless
+    // the edge is on this host (same boot id: offset exactly 0). synchronized: the operator declares the
+    // clocks synchronised (chrony, PTP): offset 0, the one-way times measured directly.
+    std::string clocks = "independent";
   } timing;
 };
 
