@@ -3,6 +3,14 @@
 edgefly_timed_test(NAME system.netns_loop COMMAND bash ${PROJECT_SOURCE_DIR}/test/system/netns_loop.sh
   LABELS system TIMEOUT 200 ENVIRONMENT "EDGEFLY_BIN=${PROJECT_BINARY_DIR}/bin")
 
+# Two hosts, two clocks (issue 16): the netns loop with the robot side's wall clock shifted by the
+# LD_PRELOAD shim (test/tools/clock_shim), +5 s and -1 h at 200 ppm, each beside an unshifted
+# reference flown back to back; plus5 also flies the negative half (MPC told the clocks are synchronized).
+foreach(c IN ITEMS plus5 minus1h_drift)
+  edgefly_timed_test(NAME system.clock_offset.${c} COMMAND bash ${PROJECT_SOURCE_DIR}/test/system/clock_offset.sh ${c}
+    LABELS system TIMEOUT 300 ENVIRONMENT "EDGEFLY_BIN=${PROJECT_BINARY_DIR}/bin;EDGEFLY_LIB=${PROJECT_BINARY_DIR}/lib")
+endforeach()
+
 # 20 s of the realistic profile over its emulated WiFi: bounded tracking (from the tolerance sweep) and
 # a complete timing chain.
 edgefly_timed_test(NAME system.realistic_wifi COMMAND bash ${PROJECT_SOURCE_DIR}/test/system/realistic_wifi.sh

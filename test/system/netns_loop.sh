@@ -4,6 +4,8 @@
 # asserts a complete timing chain, RTT p99 under 10 ms, RMS error <= 0.10 m, relay ends NOMINAL and never reaches FALLBACK/LAND (a brief COAST under machine load is allowed).
 # Exit 0 pass, 1 FAIL, 3 STALL (check_run.py), 77 SKIP when network namespaces are not permitted here
 # (ctest shows it as skipped; with CI=true scripts/run-tests fails on it).
+# NETNS_RUN, NETNS_DURATION, NETNS_TRAJECTORY, NETNS_NO_CHECK=1 (fly only), NETNS_LAUNCH_VARS (more
+# "--var K=V" for the launch file, word-split): test/system/clock_offset.sh flies it that way.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 bin="${EDGEFLY_BIN:-$root/build/bin}"
@@ -31,9 +33,10 @@ ip -n "$edge" link set "efe$$" up; ip -n "$robot" link set "efr$$" up
 # Multicast (SPDP fallback) needs a route on the veth.
 ip -n "$edge" route add 224.0.0.0/4 dev "efe$$"; ip -n "$robot" route add 224.0.0.0/4 dev "efr$$"
 cd "$root"
+# shellcheck disable=SC2086 # NETNS_LAUNCH_VARS is a list of --var words
 run_or_fail edgefly-launch env PATH="$bin:$PATH" timeout $(( duration + 90 )) edgefly-launch bringup/launch/netns.launch.yaml \
   --color never --var NS_ROBOT="$robot" --var NS_EDGE="$edge" --var RUN_NAME="$run" --var DURATION="$duration" \
-  --var TRAJECTORY="$trajectory"
+  --var TRAJECTORY="$trajectory" ${NETNS_LAUNCH_VARS:-}
 [ "${NETNS_NO_CHECK:-0}" = 1 ] && exit 0
 rc=0
 python3 "$root/test/tools/check_run.py" "runs/$run" --rms-max 0.10 --rtt-p99-max 10 --chain-min 0.99 \

@@ -9,7 +9,9 @@ check functions are also called by resilience.py.
                [--final-state S] [--states-include A,B] [--states-exclude A,B] [--min-commands N]
                [--gap-max-ms MS] [--from-ns NS] [--landed] [--drift-max M] [--diagnostics-every N]
                [--fault-log FILE --relay-config FILE [--relay-set K=V ...]] [--hold-z Z --hold-tol M]
-               [--stalls FILE] [--label TEXT]
+               [--stalls FILE] [--label TEXT] [--nominal-after-start] [--accepted-max N]
+               [--odom-rejected-max N] [--rtt-median-ref RUN --rtt-median-delta-max MS]
+               [--clock-offset OFFSET_S,DRIFT_PPM,ANCHOR_NS --offset-error-max-ms MS]
 
 Every check first verifies its sample count against the minimum below (a run that recorded nothing
 fails, it does not pass), and a statistic of an empty set (NaN / null in summary.json) is a FAIL that
@@ -24,6 +26,13 @@ names the empty set. Timing checks and their windows (where a stall must fall to
                           the longest command gap there (+-GAP_MARGIN_S); the stalls must cover that gap
                           minus fresh_timeout
   failsafe timing         COAST, FALLBACK, LAND each late: from the previous transition to it
+Two hosts, two clocks (issue 16; test/system/clock_offset.sh): --clock-offset gives the robot clock
+the shim applied (robot = real + offset + drift * (real - anchor)); every loop-timing sample's
+estimated clock_offset_ms (edge minus robot) must be within --offset-error-max-ms of the applied one
+at that sample, drift included, from sample --offset-settle-samples on (the relay's first filter
+window; those before are printed), and be an estimate (offset_exact 0). --rtt-median-ref compares the
+RTT median with an unshifted reference run flown back to back. --odom-rejected-max bounds the MPC's
+stale + future odometry rejections (mpc_diagnostics.csv's cumulative counters, every controller).
 Not timing (never re-judged): RMS error, counts, the chain fraction, states visited, the order of the
 failsafe states, final altitude, drift, the diagnostics' decimation, the hover hold.
 """
@@ -263,6 +272,18 @@ def main(argv=None):
     ap.add_argument("--hold-from-s", type=float, default=8.0)
     ap.add_argument("--stalls", default=os.environ.get("EDGEFLY_STALL_LOG"), help="the stall monitor's file")
     ap.add_argument("--label", default="", help="names this run in STALL lines (e.g. the vehicle)")
+    ap.add_argument("--nominal-after-start", action="store_true",
+                    help="relay NOMINAL on every status row from its first NOMINAL to the end")
+    ap.add_argument("--accepted-max", type=int, help="at most this many commands accepted (a negative control)")
+    ap.add_argument("--odom-rejected-max", type=int, help="MPC odometry rejected as stale or future, at most")
+    ap.add_argument("--rtt-median-ref", help="an unshifted reference run folder, flown back to back")
+    ap.add_argument("--rtt-median-delta-max", type=float, default=0.5, help="|RTT median - the reference's| [ms]")
+    ap.add_argument("--clock-offset", help="the robot clock applied: OFFSET_S,DRIFT_PPM,ANCHOR_NS (--clock-offset=-3600,... for a negative offset)")
+    ap.add_argument("--offset-error-max-ms", type=float, default=1.0,
+                    help="|estimated - applied clock offset| at every loop-timing sample [ms]")
+    ap.add_argument("--offset-settle-samples", type=int, default=0,
+                    help="judge the offset from this loop-timing sample on (the relay's filter window: "
+                         "timing.offset_window); the earlier ones are printed, not judged")
     a = ap.parse_args(argv)
 
     path = os.path.join(a.run, "summary.json")
@@ -358,7 +379,96 @@ def main(argv=None):
             v.check(f"max horizontal drift after {what} [m]", round(d, 3), d <= a.drift_max, f"<= {a.drift_max}")
     if a.diagnostics_every:
         check_diagnostics(v, run, a.diagnostics_every)
+    if a.nominal_after_start:
+        t_nom = next((t for t, r in run.status if r["state"] == "NOMINAL"), None)
+        if v.check("relay reached NOMINAL", "never" if t_nom is None else f"at t={t_nom:.2f} s", t_nom is not None,
+                   "it must"):
+            check_states(v, run, {"NOMINAL"}, t_from=t_nom, name="relay NOMINAL throughout after its first NOMINAL")
+    if a.accepted_max is not None:
+        if v.count("relay status rows", len(run.status), MIN_STATUS_ROWS):
+            v.check("commands accepted (negative control)", rel["accepted"], num(rel["accepted"]) <= a.accepted_max,
+                    f"<= {a.accepted_max}")
+    if a.odom_rejected_max is not None:
+        check_odom_rejected(v, run, a.odom_rejected_max)
+    if a.rtt_median_ref:
+        check_rtt_median_ref(v, run, a.rtt_median_ref, a.rtt_median_delta_max)
+    if a.clock_offset:
+        check_clock_offset(v, run, a.clock_offset, a.offset_error_max_ms, a.offset_settle_samples)
     return v.finish()
+
+
+def rtt_median(run):
+    xs = sorted(x for x in (num(r["rtt_ms"]) for _, r in run.timing) if x == x)
+    return xs, (percentile(xs, 0.5) if xs else math.nan)
+
+
+def check_odom_rejected(v, run, bound):
+    """The MPC's stale + future odometry rejections: the largest of each controller's cumulative counters."""
+    from run_folder import read_csv
+    diags = read_csv(os.path.join(run.dir, "mpc_diagnostics.csv"))
+    if not v.count("MPC diagnostics rows", len(diags), 1):
+        return False
+    if "odom_rejected_future" not in diags[0]:
+        return v.check("mpc_diagnostics.csv has odom_rejected_future", sorted(diags[0]), False, "a recorder that writes it")
+    worst = {}
+    for r in diags:
+        n = int(r["odom_rejected_stale"]) + int(r["odom_rejected_future"])
+        worst[r["controller"]] = max(worst.get(r["controller"], 0), n)
+    total = sum(worst.values())
+    return v.check("MPC odometry rejected as stale or future", total, total <= bound, f"<= {bound}")
+
+
+def check_rtt_median_ref(v, run, ref_dir, bound_ms):
+    """The RTT median against a reference run's (the same flight without the clock shift)."""
+    ref = RunFolder(ref_dir)
+    xs, med = rtt_median(run)
+    rs, ref_med = rtt_median(ref)
+    if not (v.count("RTT samples", len(xs), MIN_RTT_SAMPLES) and v.count("reference RTT samples", len(rs), MIN_RTT_SAMPLES)):
+        return False
+    d = abs(med - ref_med)
+    return v.check(f"RTT median vs the reference {os.path.basename(os.path.normpath(ref_dir))} [ms]",
+                   f"{med:.3f} vs {ref_med:.3f} (delta {d:.3f})", d <= bound_ms, f"delta <= {bound_ms:g}")
+
+
+def applied_offset_ms(robot_ns, offset_s, drift_ppm, anchor_ns):
+    """Edge minus robot clock [ms] when the robot clock reads robot_ns: the shim's
+    robot = real + offset + drift * (real - anchor), inverted exactly (the edge clock is real)."""
+    d = drift_ppm * 1e-6
+    real_minus_anchor = (robot_ns - anchor_ns - offset_s * 1e9) / (1.0 + d)
+    return (real_minus_anchor - (robot_ns - anchor_ns)) * 1e-6
+
+
+def check_clock_offset(v, run, spec, bound_ms, settle=0):
+    """The relay's estimated clock offset at each loop-timing sample against the one applied then,
+    from sample `settle` on: the relay's minimum-delay filter holds the least-delayed exchange of its
+    last timing.offset_window; before its first window is full, a start-up exchange (the first
+    commands after discovery) can be asymmetric by a millisecond or two. Those are printed."""
+    try:
+        offset_s, drift_ppm, anchor_ns = (float(x) for x in spec.split(","))
+    except ValueError:
+        return v.check("--clock-offset", spec, False, "OFFSET_S,DRIFT_PPM,ANCHOR_NS")
+    if not v.count("loop-timing samples (offset estimates)", len(run.timing), MIN_RTT_SAMPLES):
+        return False
+    errs, exact = [], 0
+    for t, r in run.timing:
+        robot_ns = run.wall_ns(t)
+        errs.append(abs(num(r["clock_offset_ms"]) - applied_offset_ms(robot_ns, offset_s, drift_ppm, int(anchor_ns))))
+        exact += r.get("offset_exact") == "1"
+    v.check("loop-timing samples split as one host (offset_exact)", exact, exact == 0, "0: the robot is another host")
+    if settle > 0:
+        early = errs[:settle]
+        print(f"  offset error of the first {len(early)} samples (the filter's first window, not judged): "
+              f"max {max(early):.3f} ms")
+        errs = errs[settle:]
+    if not v.count(f"loop-timing samples after the first {settle}", len(errs), MIN_RTT_SAMPLES // 2):
+        return False
+    worst = max(errs)
+    first, last = (applied_offset_ms(run.wall_ns(run.timing[i][0]), offset_s, drift_ppm, int(anchor_ns)) for i in (0, -1))
+    print(f"  applied offset (edge - robot) {first:.3f} ms at the first sample, {last:.3f} ms at the last")
+    errs.sort()
+    return v.check(f"|estimated - applied clock offset| max from sample {settle} [ms]",
+                   f"{worst:.3f} (median {errs[len(errs) // 2]:.3f})",
+                   worst <= bound_ms, f"<= {bound_ms:g}")
 
 
 def summary_only(v, a, s):

@@ -301,6 +301,61 @@ class FleetSimFolder(unittest.TestCase):
         self.assertIn("without a window", out)
 
 
+class ClockOffset(unittest.TestCase):
+    """Issue 16's verdicts: the relay's estimated offset against the applied one, the RTT median
+    against a reference run, NOMINAL after the first NOMINAL."""
+    OFF_S, PPM = -3600.0, 200.0
+
+    def shifted_run(self, error_ms=0.0, exact=0, rtt_ms=0.6):
+        d = fake_run(rtt_ms=rtt_ms)
+        run = RunFolder(d)
+        anchor = FLIGHT_T0 - 10 * S
+        rows = []
+        for i, (t, r) in enumerate(run.timing):
+            off = check_run.applied_offset_ms(run.wall_ns(t), self.OFF_S, self.PPM, anchor) + (error_ms if i == 500 else 0)
+            rows.append([t, "mpc", i, 0.2, 0.2, 0.2, rtt_ms, 0.1, off, exact])
+        write_csv(os.path.join(d, "loop_timing.csv"), ["t_s", "controller", "seq", "t_ttre_ms", "t_exec_ms", "t_tter_ms",
+                                                       "rtt_ms", "solve_ms", "clock_offset_ms", "offset_exact"], rows)
+        return d, f"{self.OFF_S},{self.PPM},{anchor}"
+
+    def test_applied_offset_inverts_the_shim_exactly(self):
+        anchor = 1_700_000_000_000_000_000
+        real = anchor + 20 * S
+        robot = real + int(self.OFF_S * 1e9) + int(self.PPM * 1e-6 * (real - anchor))
+        self.assertAlmostEqual(check_run.applied_offset_ms(robot, self.OFF_S, self.PPM, anchor), (real - robot) * 1e-6,
+                               places=3)
+        # The drift's share: 20 s at 200 ppm = 4 ms beyond the hour (not 0.72 s, as robot - anchor would give).
+        self.assertAlmostEqual(check_run.applied_offset_ms(robot, self.OFF_S, self.PPM, anchor), 3600e3 - 4.0, places=3)
+
+    def test_estimates_within_a_millisecond_pass_and_one_off_fails(self):
+        d, spec = self.shifted_run()
+        rc, out = check(d, "--clock-offset=" + spec, "--offset-error-max-ms", "1")
+        self.assertEqual(rc, 0, out)
+        d, spec = self.shifted_run(error_ms=1.5)
+        rc, out = check(d, "--clock-offset=" + spec, "--offset-error-max-ms", "1")
+        self.assertEqual(rc, 1, out)
+        d, spec = self.shifted_run(exact=1)  # split as one host: the relay did not see another host
+        rc, out = check(d, "--clock-offset=" + spec)
+        self.assertEqual(rc, 1, out)
+        self.assertIn("offset_exact", out)
+
+    def test_rtt_median_against_the_reference(self):
+        ref = fake_run(rtt_ms=0.6)
+        rc, out = check(fake_run(rtt_ms=0.9), "--rtt-median-ref", ref, "--rtt-median-delta-max", "0.5")
+        self.assertEqual(rc, 0, out)
+        rc, out = check(fake_run(rtt_ms=1.2), "--rtt-median-ref", ref, "--rtt-median-delta-max", "0.5")
+        self.assertEqual(rc, 1, out)
+
+    def test_nominal_after_start(self):
+        rc, out = check(fake_run(), "--nominal-after-start")
+        self.assertEqual(rc, 0, out)
+        rc, out = check(fake_run(states=[(0.0, "WAIT"), (1.0, "NOMINAL"), (10.0, "COAST"), (10.2, "NOMINAL")]),
+                        "--nominal-after-start")
+        self.assertEqual(rc, 1, out)
+        rc, out = check(fake_run(states=[(0.0, "WAIT")]), "--nominal-after-start", "--min-commands", "0")
+        self.assertEqual(rc, 1, out)
+
+
 class Percentile(unittest.TestCase):
     def test_percentile_of_nothing_is_nan(self):
         self.assertTrue(math.isnan(check_run.percentile([], 0.99)))
