@@ -11,6 +11,13 @@ target_include_directories(edgefly_params PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRE
 target_link_libraries(edgefly_params PRIVATE yaml-cpp edgefly_warnings)
 set_target_properties(edgefly_params PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# edgefly_stats: summary statistics and the one percentile implementation (NaN over no sample; no DDS).
+add_library(edgefly_stats STATIC src/stats.cpp)
+add_library(edgefly::stats ALIAS edgefly_stats)
+target_include_directories(edgefly_stats PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(edgefly_stats PRIVATE edgefly_warnings)
+set_target_properties(edgefly_stats PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 # edgefly_host_id: which kernel (hence which clock) a stamp came from; used by cores and nodes.
 add_library(edgefly_host_id STATIC src/host_id.cpp)
 add_library(edgefly::host_id ALIAS edgefly_host_id)

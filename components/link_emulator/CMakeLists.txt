@@ -5,9 +5,8 @@ target_include_directories(edgefly_link_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CU
 target_link_libraries(edgefly_link_core PUBLIC edgefly::types edgefly::params PRIVATE edgefly_warnings)
 
 add_executable(edgefly-link-emulator src/main.cpp)
-# edgefly::recorder_core: the summary statistics every edgefly table uses (recorder comes first in
-# EDGEFLY_COMPONENTS).
-target_link_libraries(edgefly-link-emulator PRIVATE edgefly::common edgefly::link_core edgefly::recorder_core
-                      edgefly_warnings)
+# edgefly::stats: the summary statistics every edgefly table uses.
+target_link_libraries(edgefly-link-emulator PRIVATE edgefly::common edgefly::link_core edgefly::stats
+                      nlohmann_json::nlohmann_json edgefly_warnings)
 set_target_properties(edgefly-link-emulator PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 install(TARGETS edgefly-link-emulator RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -17,7 +17,7 @@ target_include_directories(edgefly_mpc_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(edgefly_mpc_core
   PUBLIC edgefly::types edgefly::params Eigen3::Eigen Ceres::ceres
-  PRIVATE nlohmann_json::nlohmann_json edgefly_warnings)
+  PRIVATE edgefly::stats nlohmann_json::nlohmann_json edgefly_warnings)
 # The solver runs at 100 Hz with a sub-millisecond budget: never build it unoptimised, even in Debug.
 target_compile_options(edgefly_mpc_core PRIVATE $<$<CONFIG:Debug>:-O2>)
 set_target_properties(edgefly_mpc_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -26,10 +26,9 @@ install(DIRECTORY core/include/edgefly DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 # The benchmark's realistic plant and references come from the state_publisher and
 # reference_generator cores, its config reader from tools (edgefly::identify_core), its statistics
-# from the recorder core.
+# from common (edgefly::stats).
 if(EDGEFLY_BUILD_BENCHMARKS AND "state_publisher" IN_LIST EDGEFLY_COMPONENTS
-   AND "reference_generator" IN_LIST EDGEFLY_COMPONENTS AND "tools" IN_LIST EDGEFLY_COMPONENTS
-   AND "recorder" IN_LIST EDGEFLY_COMPONENTS)
+   AND "reference_generator" IN_LIST EDGEFLY_COMPONENTS AND "tools" IN_LIST EDGEFLY_COMPONENTS)
   add_subdirectory(bench)
 endif()
 # The node needs the DDS plumbing of edgefly::common (absent in core-only builds).

@@ -1,9 +1,9 @@
-# Recorder: statistics, summary figures and CPU sampling core (no DDS), and the node writing run folders.
-add_library(edgefly_recorder_core STATIC core/src/stats.cpp core/src/summary.cpp core/src/cpu.cpp)
+# Recorder: summary figures and CPU sampling core (no DDS), and the node writing run folders.
+add_library(edgefly_recorder_core STATIC core/src/summary.cpp core/src/cpu.cpp)
 add_library(edgefly::recorder_core ALIAS edgefly_recorder_core)
 target_include_directories(edgefly_recorder_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/core/include>)
 # nlohmann: the header-only summary_json.hpp (the JSON shape of a Stats) for every summary writer.
-target_link_libraries(edgefly_recorder_core PUBLIC edgefly::types nlohmann_json::nlohmann_json PRIVATE edgefly_warnings)
+target_link_libraries(edgefly_recorder_core PUBLIC edgefly::types edgefly::stats nlohmann_json::nlohmann_json PRIVATE edgefly_warnings)
 
 add_executable(edgefly-recorder src/main.cpp src/recorder_node.cpp src/mcap_recording.cpp)
 target_link_libraries(edgefly-recorder PRIVATE edgefly::common edgefly::recorder_core edgefly::mcap nlohmann_json::nlohmann_json

@@ -3,7 +3,7 @@
 
 #include "edgefly/common/clock.hpp"
 #include "edgefly/common/message_io.hpp"
-#include "edgefly/recorder/stats.hpp"
+#include "edgefly/common/stats.hpp"
 #include "edgefly/recorder/summary_json.hpp"
 #include "vehicle_sim.hpp"
 
@@ -50,7 +50,7 @@ void FleetSimConfig::bind(params::Table& t) {
 
 namespace {
 
-nlohmann::json stats_json(const std::vector<double>& v) { return recorder::stats_json(recorder::summarize(v)); }
+nlohmann::json stats_json(const std::vector<double>& v) { return recorder::stats_json(stats::summarize(v)); }
 
 }  // namespace
 
@@ -271,7 +271,7 @@ struct FleetSim::Impl {
 
   nlohmann::json vehicle_summary(const VehicleSim& s) {
     const auto& c = s.relay().counters();
-    const auto e = recorder::summarize(s.err.v), ea = recorder::summarize(s.err_after.v);
+    const auto e = stats::summarize(s.err.v), ea = stats::summarize(s.err_after.v);
     const auto chain = recorder::chain_fraction(s.timed, s.complete);
     std::set<std::string> visited(s.state_sequence.begin(), s.state_sequence.end());
     const auto& d = s.deadline().counts();
@@ -315,7 +315,7 @@ struct FleetSim::Impl {
     nlohmann::json fleet_json;
     double user_s = 0, sys_s = 0;
     process_cpu_s(&user_s, &sys_s);
-    const auto late = recorder::summarize(lateness_ms.v);
+    const auto late = stats::summarize(lateness_ms.v);
     fleet_json["process"] = {{"executable", "edgefly-fleet-sim"}, {"wall_s", ctx.elapsed_s()}, {"cpu_user_s", user_s},
                              {"cpu_system_s", sys_s}, {"cpu_pct", 100.0 * (user_s + sys_s) / std::max(1e-9, ctx.elapsed_s())},
                              {"sim_thread_cpu_s", sim_thread_cpu_s}, {"tick_lateness_ms", stats_json(lateness_ms.v)},

@@ -6,7 +6,7 @@
 #include "edgefly/fleet/ready_queue.hpp"
 #include "edgefly/fleet/series.hpp"
 #include "edgefly/mpc/mpc_cycle.hpp"
-#include "edgefly/recorder/stats.hpp"
+#include "edgefly/common/stats.hpp"
 #include "edgefly/recorder/summary_json.hpp"
 
 #include <nlohmann/json.hpp>
@@ -34,7 +34,7 @@ void MpcFleetConfig::bind(params::Table& t) {
 }
 
 namespace {
-nlohmann::json stats_json(const Series& s) { return recorder::stats_json(recorder::summarize(s.v)); }
+nlohmann::json stats_json(const Series& s) { return recorder::stats_json(stats::summarize(s.v)); }
 
 // Solves per MpcCommand.status, by name.
 nlohmann::json status_json(const std::array<std::uint64_t, 3>& counts) {
@@ -267,7 +267,7 @@ struct MpcFleet::Impl {
                               {"solve_us", stats_json(s.solve_us)},
                               {"exec_ms", stats_json(s.exec_ms)},
                               {"queue_ms", stats_json(s.queue_ms)}};
-      const auto ex = recorder::summarize(s.exec_ms.v);
+      const auto ex = stats::summarize(s.exec_ms.v);
       ctx.log().info("{}: {} solves ({} safe plans), T_exec median {:.2f} ms p99 {:.2f} ms", s.where.ns,
                      s.cycle.solves(), s.cycle.safe_plans(), ex.median, ex.p99);
     }

@@ -5,7 +5,7 @@
 #include "edgefly/common/app.hpp"
 #include "edgefly/common/clock.hpp"
 #include "edgefly/link_emulator/link_model.hpp"
-#include "edgefly/recorder/stats.hpp"
+#include "edgefly/common/stats.hpp"
 
 #include <edgefly/msg/LoopTimingPubSubTypes.h>
 #include <edgefly/msg/MpcCommandPubSubTypes.h>
@@ -197,7 +197,7 @@ struct TypedForwarder : Forwarder {
   dds::Reader<Msg, PubSub> reader;
 };
 
-nlohmann::json to_json(const recorder::Stats& s) {
+nlohmann::json to_json(const stats::Stats& s) {
   return {{"count", s.count}, {"mean_ms", s.mean}, {"median_ms", s.median}, {"p99_ms", s.p99}, {"max_ms", s.max}};
 }
 
@@ -242,7 +242,7 @@ void run(app::Context& ctx, const Config& config) {
   up.scheduler.stop();
   down.scheduler.stop();
   for (auto* d : {&up, &down}) {
-    const auto late = recorder::summarize(d->scheduler.lateness_samples_us());
+    const auto late = stats::summarize(d->scheduler.lateness_samples_us());
     if (late.count == 0) continue;
     ctx.log().info("{}link: {} samples, lateness median {:.0f} us, p99 {:.0f} us, max {:.0f} us (the emulator's own added latency)",
                    d->name, late.count, late.median, late.p99, late.max);
@@ -263,7 +263,7 @@ void run(app::Context& ctx, const Config& config) {
     out["random_outages"] = {{"per_min", config.outages.per_min}, {"started", up.link.outages_started()}};
   }
   for (auto& f : fw) {
-    const auto realized = recorder::summarize(f->realized_ms());
+    const auto realized = stats::summarize(f->realized_ms());
     out[std::string(f->dir.name) + "link"]["topics"][f->name] = to_json(realized);
     if (realized.count > 0)
       ctx.log().info("{} {}: realized link delay mean {:.2f} ms, median {:.2f}, p99 {:.2f} ({} samples)", f->dir.name,

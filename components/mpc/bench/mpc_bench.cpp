@@ -29,7 +29,7 @@
 #include <edgefly/identify/mpc_config.hpp>
 #include <edgefly/mpc/controller.hpp>
 #include <edgefly/mpc/riccati_solver.hpp>
-#include <edgefly/recorder/stats.hpp>
+#include <edgefly/common/stats.hpp>
 #include <edgefly/reference_generator/reference_params.hpp>
 #include <edgefly/reference_generator/trajectory.hpp>
 #include <edgefly/state_publisher/vehicle.hpp>
@@ -198,9 +198,9 @@ double load_average() {
 }
 
 // The statistics every edgefly table uses (NaN, not 0, over no sample).
-using recorder::percentile;
+using stats::percentile;
 
-double max_of(const std::vector<double>& v) { return recorder::summarize(v).max; }
+double max_of(const std::vector<double>& v) { return stats::summarize(v).max; }
 
 nlohmann::json dist(const std::vector<double>& v) {
   const auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };

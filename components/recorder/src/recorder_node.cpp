@@ -4,7 +4,7 @@
 #include "edgefly/common/convert.hpp"
 #include "edgefly/common/vehicle_topics.hpp"
 #include "edgefly/recorder/cpu.hpp"
-#include "edgefly/recorder/stats.hpp"
+#include "edgefly/common/stats.hpp"
 #include "edgefly/recorder/summary.hpp"
 #include "edgefly/recorder/summary_json.hpp"
 
@@ -339,7 +339,7 @@ struct RecorderNode::Impl {
   void progress() {
     std::lock_guard<std::mutex> lock(mutex);
     const double dur = ctx.options().duration_s;
-    const double med_rtt = rtt.empty() ? NAN : percentile(std::vector<double>(rtt.end() - std::min<std::size_t>(rtt.size(), 100), rtt.end()), 0.5);
+    const double med_rtt = rtt.empty() ? NAN : stats::percentile(std::vector<double>(rtt.end() - std::min<std::size_t>(rtt.size(), 100), rtt.end()), 0.5);
     ctx.log().info("[{:6.1f}/{:s} s] RTT {:5.2f} ms | error {:5.3f} m | relay {:8s} | commands {:6d} | odometry {:6d}",
                    ctx.elapsed_s(), dur > 0 ? fmt::format("{:.0f}", dur) : std::string("inf"), med_rtt, last_err,
                    have_status ? relay_state_name(last_status.state()) : "-", commands_seen.size(), odom_count.load());
@@ -364,16 +364,16 @@ struct RecorderNode::Impl {
     for (const auto& pt : tr.points)
       track << rel_s(pt.t_ns) << "," << pt.p_W.x() << "," << pt.p_W.y() << "," << pt.p_W.z() << "," << pt.ref_W.x()
             << "," << pt.ref_W.y() << "," << pt.ref_W.z() << "," << pt.error_m << "\n";
-    const Stats &es = tr.error_m, &ess = tr.error_after_settle_m;
+    const stats::Stats &es = tr.error_m, &ess = tr.error_after_settle_m;
     j["tracking"] = {{"samples", es.count}, {"rms_error_m", es.rms}, {"max_error_m", es.max},
                      {"samples_after_ramp", ess.count}, {"rms_error_after_ramp_m", ess.rms},
                      {"max_error_after_ramp_m", ess.max}, {"settle_s", config.settle_s},
                      {"odometry_topic", config.odometry_topic}};
     const GapStats gap = max_gap(timing_arrivals);
     const ChainStats chain = chain_fraction(commands_seen, timed_commands);
-    j["timing"] = {{"rtt_ms", stats_json(summarize(rtt))}, {"t_ttre_ms", stats_json(summarize(ttre))},
-                   {"t_exec_ms", stats_json(summarize(exec))}, {"t_tter_ms", stats_json(summarize(tter))},
-                   {"solve_ms", stats_json(summarize(solve))},
+    j["timing"] = {{"rtt_ms", stats_json(stats::summarize(rtt))}, {"t_ttre_ms", stats_json(stats::summarize(ttre))},
+                   {"t_exec_ms", stats_json(stats::summarize(exec))}, {"t_tter_ms", stats_json(stats::summarize(tter))},
+                   {"solve_ms", stats_json(stats::summarize(solve))},
                    {"commands_seen", chain.commands}, {"commands_timed", chain.complete},
                    {"complete_chain_fraction", chain.fraction}};
     nlohmann::json relay;
@@ -391,7 +391,7 @@ struct RecorderNode::Impl {
     relay["max_command_gap_ms"] = gap.max_ms;
     relay["command_gap_intervals"] = gap.intervals;
     j["relay"] = relay;
-    const Stats its = summarize(iterations);
+    const stats::Stats its = stats::summarize(iterations);
     // Solves of every replica in the recording window, from the diagnostics' cumulative counters
     // (published every diagnostics_every solves, so the ends are exact to that many).
     std::uint64_t solves = 0;
@@ -400,10 +400,10 @@ struct RecorderNode::Impl {
                 {"status_counts", status_counts}};
     nlohmann::json cpu = nlohmann::json::object();
     for (const auto& src : cpu_sources) {
-      const Stats us = summarize(src.us), sy = summarize(src.sy);
+      const stats::Stats us = stats::summarize(src.us), sy = stats::summarize(src.sy);
       cpu[src.kind == "host" ? "host" : src.name] = {{"kind", src.kind}, {"samples", us.count}, {"us_pct", us.mean},
                                                       {"sy_pct", sy.mean}, {"total_pct", us.mean + sy.mean},
-                                                      {"total_p99_pct", percentile([&] {
+                                                      {"total_p99_pct", stats::percentile([&] {
                                                          std::vector<double> t;
                                                          for (std::size_t i = 0; i < src.us.size(); ++i) t.push_back(src.us[i] + src.sy[i]);
                                                          return t;

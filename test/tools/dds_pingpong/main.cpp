@@ -7,7 +7,7 @@
 #include "edgefly/common/clock.hpp"
 #include "edgefly/common/convert.hpp"
 #include "edgefly/common/dds.hpp"
-#include "edgefly/recorder/stats.hpp"
+#include "edgefly/common/stats.hpp"
 
 #include <edgefly/msg/MpcCommandPubSubTypes.h>
 #include <nav_msgs/msg/OdometryPubSubTypes.h>
@@ -32,7 +32,7 @@ using OdomWriter = edgefly::dds::Writer<nav_msgs::msg::Odometry, nav_msgs::msg::
 using OdomReader = edgefly::dds::Reader<nav_msgs::msg::Odometry, nav_msgs::msg::OdometryPubSubType>;
 using CmdWriter = edgefly::dds::Writer<edgefly::msg::MpcCommand, edgefly::msg::MpcCommandPubSubType>;
 using CmdReader = edgefly::dds::Reader<edgefly::msg::MpcCommand, edgefly::msg::MpcCommandPubSubType>;
-using edgefly::recorder::percentile;
+using edgefly::stats::percentile;
 
 // The echo: answers every odometry sample with a command carrying its stamp, from the callback.
 // A passive reader of both topics, as the recorder is: it adds a destination to every write and a

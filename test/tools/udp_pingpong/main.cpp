@@ -9,7 +9,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "edgefly/common/stats.hpp"
+
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -89,13 +92,12 @@ int main(int argc, char** argv) {
   }
   kill(child, SIGKILL);
   waitpid(child, nullptr, 0);
-  std::sort(rtt_us.begin(), rtt_us.end());
-  const auto pct = [&](double q) { return rtt_us.empty() ? 0.0 : rtt_us[static_cast<size_t>(q * (rtt_us.size() - 1))]; };
+  // The statistics every edgefly table uses: over no round trip they are NaN (null in the JSON), not 0.
+  const edgefly::stats::Stats rtt = edgefly::stats::summarize(rtt_us);
   std::printf("raw UDP ping-pong, %zu round trips at %.0f Hz, 200 B: median %.1f us, p99 %.1f us, max %.1f us, lost %d\n",
-              rtt_us.size(), rate_hz, pct(0.5), pct(0.99), rtt_us.empty() ? 0.0 : rtt_us.back(), lost);
+              rtt.count, rate_hz, rtt.median, rtt.p99, rtt.max, lost);
   if (!json.empty())
-    std::ofstream(json) << "{\"samples\": " << rtt_us.size() << ", \"median_us\": " << pct(0.5) << ", \"p99_us\": "
-                        << pct(0.99) << ", \"max_us\": " << (rtt_us.empty() ? 0.0 : rtt_us.back()) << ", \"lost\": " << lost
-                        << "}\n";
+    std::ofstream(json) << nlohmann::json{{"samples", rtt.count}, {"median_us", rtt.median}, {"p99_us", rtt.p99},
+                                          {"max_us", rtt.max}, {"lost", lost}}.dump() << "\n";
   return 0;
 }

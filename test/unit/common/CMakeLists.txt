@@ -43,3 +43,8 @@ add_executable(common_convert_test test_convert.cpp)
 target_link_libraries(common_convert_test PRIVATE edgefly::convert GTest::gtest_main edgefly_warnings)
 target_compile_definitions(common_convert_test PRIVATE EDGEFLY_IDL_DIR="${PROJECT_SOURCE_DIR}/idl")
 gtest_discover_tests(common_convert_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" LABELS unit)
+
+# Summary statistics and the one percentile (NaN over no sample, NaN/Inf skipped and counted).
+add_executable(common_stats_test test_stats.cpp)
+target_link_libraries(common_stats_test PRIVATE edgefly::stats GTest::gtest_main edgefly_warnings)
+gtest_discover_tests(common_stats_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" LABELS unit)

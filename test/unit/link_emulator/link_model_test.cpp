@@ -4,7 +4,7 @@
 // so they hold for any seed, not only the one chosen.
 #include "edgefly/link_emulator/link_model.hpp"
 
-#include "edgefly/recorder/stats.hpp"
+#include "edgefly/common/stats.hpp"
 
 #include <gtest/gtest.h>
 
@@ -46,7 +46,7 @@ Flight fly(const DirectionParams& p, std::size_t n, TimeNs spacing_ns = 10 * kMs
 }
 
 double stddev(const std::vector<double>& v) {
-  const double m = recorder::summarize(v).mean;
+  const double m = stats::summarize(v).mean;
   double s = 0.0;
   for (double x : v) s += (x - m) * (x - m);
   return std::sqrt(s / static_cast<double>(v.size() - 1));
@@ -71,15 +71,15 @@ TEST(LinkModel, ConstantDelayIsExact) {
   // "constant" ignores a jitter; a jitter of 0 makes any distribution constant.
   p.jitter_ms = 5.0;
   p.distribution = "constant";
-  EXPECT_DOUBLE_EQ(recorder::summarize(fly(p, 500).delay_ms).max, 14.2);
+  EXPECT_DOUBLE_EQ(stats::summarize(fly(p, 500).delay_ms).max, 14.2);
   p.distribution = "normal";
   p.jitter_ms = 0.0;
-  EXPECT_DOUBLE_EQ(recorder::summarize(fly(p, 500).delay_ms).min, 14.2);
+  EXPECT_DOUBLE_EQ(stats::summarize(fly(p, 500).delay_ms).min, 14.2);
 }
 
 TEST(LinkModel, NormalJitterHasTheConfiguredMeanAndSpread) {
   const Flight r = fly(jittery("normal", 30.0, 5.0), 100'000);
-  const recorder::Stats s = recorder::summarize(r.delay_ms);
+  const stats::Stats s = stats::summarize(r.delay_ms);
   ASSERT_EQ(s.count, 100'000u);
   EXPECT_NEAR(s.mean, 30.0, 0.1);       // standard error 5 / sqrt(1e5) = 0.016 ms
   EXPECT_NEAR(stddev(r.delay_ms), 5.0, 0.1);  // standard error ~ 5 / sqrt(2e5) = 0.011 ms
@@ -90,7 +90,7 @@ TEST(LinkModel, NormalJitterHasTheConfiguredMeanAndSpread) {
 
 TEST(LinkModel, UniformJitterStaysWithinItsHalfWidth) {
   const Flight r = fly(jittery("uniform", 20.0, 4.0), 100'000);
-  const recorder::Stats s = recorder::summarize(r.delay_ms);
+  const stats::Stats s = stats::summarize(r.delay_ms);
   EXPECT_GE(s.min, 16.0);
   EXPECT_LE(s.max, 24.0);
   EXPECT_LT(s.min, 16.05);  // and fills it
@@ -101,7 +101,7 @@ TEST(LinkModel, UniformJitterStaysWithinItsHalfWidth) {
 
 TEST(LinkModel, LognormalJitterHasTheConfiguredMeanAndSpreadOfTheDelayItself) {
   const Flight r = fly(jittery("lognormal", 20.0, 10.0), 200'000);
-  const recorder::Stats s = recorder::summarize(r.delay_ms);
+  const stats::Stats s = stats::summarize(r.delay_ms);
   EXPECT_GT(s.min, 0.0);
   EXPECT_NEAR(s.mean, 20.0, 0.2);  // standard error 10 / sqrt(2e5) = 0.022 ms
   EXPECT_NEAR(stddev(r.delay_ms), 10.0, 0.5);
@@ -110,7 +110,7 @@ TEST(LinkModel, LognormalJitterHasTheConfiguredMeanAndSpreadOfTheDelayItself) {
 
 TEST(LinkModel, ADelayIsNeverNegative) {
   const Flight r = fly(jittery("normal", 1.0, 5.0), 20'000);  // most draws below 0 are clamped to 0
-  const recorder::Stats s = recorder::summarize(r.delay_ms);
+  const stats::Stats s = stats::summarize(r.delay_ms);
   EXPECT_GE(s.min, 0.0);
   EXPECT_DOUBLE_EQ(s.min, 0.0);  // positive control: the clamp was needed
 }

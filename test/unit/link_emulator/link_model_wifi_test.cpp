@@ -4,7 +4,7 @@
 // bounds several standard errors wide; each check has its positive control beside it.
 #include "edgefly/link_emulator/link_model.hpp"
 
-#include "edgefly/recorder/stats.hpp"
+#include "edgefly/common/stats.hpp"
 
 #include <gtest/gtest.h>
 
@@ -56,7 +56,7 @@ TEST(LinkModelWifi, DelaySpikesHitTheirShareWithAParetoTail) {
   EXPECT_EQ(spikes.size(), link.spikes());
   // 5 % of the samples (standard error 0.034 %).
   EXPECT_NEAR(static_cast<double>(spikes.size()) / 4e5, 0.05, 0.002);
-  const recorder::Stats s = recorder::summarize(spikes);
+  const stats::Stats s = stats::summarize(spikes);
   EXPECT_GE(s.min, 5.0);  // nothing below the scale x_m
   // Survival (x_m / x)^alpha: 0.354 at 2 x_m, 0.0442 at 8 x_m, 0.0028 at 50 x_m (about 20 000 spikes).
   EXPECT_NEAR(share_above(spikes, 10.0), std::pow(0.5, 1.5), 0.015);
@@ -68,7 +68,7 @@ TEST(LinkModelWifi, DelaySpikesHitTheirShareWithAParetoTail) {
   EXPECT_LE(s.max, 1000.0);
   // Positive control: without the tail, every sample gets exactly the base delay.
   LinkModel plain(spiky(0.0, 5.0, 1.5, 1000.0), 11);
-  const recorder::Stats none = recorder::summarize(extra_ms(plain, 10'000));
+  const stats::Stats none = stats::summarize(extra_ms(plain, 10'000));
   EXPECT_NEAR(none.max, 0.0, 1e-6);
   EXPECT_EQ(plain.spikes(), 0u);
 }
@@ -78,7 +78,7 @@ TEST(LinkModelWifi, SpikesAreTruncatedAtTheirMaximum) {
   std::vector<double> spikes;
   for (double d : extra_ms(link, 200'000))
     if (d > 1e-6) spikes.push_back(d);
-  const recorder::Stats s = recorder::summarize(spikes);
+  const stats::Stats s = stats::summarize(spikes);
   EXPECT_LE(s.max, 50.0 + 1e-6);
   // The mass beyond the cap lands on it: (5 / 50)^1.5 = 3.16 % of the spikes (about 20 000).
   std::size_t at_cap = 0;
@@ -150,7 +150,7 @@ TEST(LinkModelWifi, RandomOutagesHaveTheConfiguredRateDurationAndShareOfTime) {
     durations.push_back(b - a);
     down_s += b - a;
   }
-  const recorder::Stats d = recorder::summarize(durations);
+  const stats::Stats d = stats::summarize(durations);
   EXPECT_GE(d.min, 0.1 - 0.0011);
   EXPECT_LE(d.max, 0.5 + 0.0011);
   EXPECT_NEAR(d.mean, 0.3, 0.02);  // uniform: std 0.115 s, standard error 0.005 s

@@ -1,6 +1,6 @@
 # Unit tests of the MPC core (label unit): model and residual Jacobians, both backends, controller.
 add_executable(edgefly_mpc_unit_tests test_model.cpp test_solvers.cpp test_controller.cpp test_schemes.cpp)
-target_link_libraries(edgefly_mpc_unit_tests PRIVATE edgefly::mpc_core nlohmann_json::nlohmann_json
+target_link_libraries(edgefly_mpc_unit_tests PRIVATE edgefly::mpc_core edgefly::stats nlohmann_json::nlohmann_json
   GTest::gtest_main edgefly_warnings)
 gtest_discover_tests(edgefly_mpc_unit_tests PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" LABELS unit DISCOVERY_TIMEOUT 30)
 

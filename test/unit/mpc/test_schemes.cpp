@@ -3,6 +3,7 @@
 // model with seeded odometry noise (what makes sqp need ~3 iterations per sample) and set-point jumps.
 #include "mpc_test_support.hpp"
 
+#include <edgefly/common/stats.hpp>
 #include <edgefly/mpc/controller.hpp>
 #include <edgefly/mpc/riccati_solver.hpp>
 
@@ -89,10 +90,7 @@ Params with_scheme(const std::string& scheme) {
   return p;
 }
 
-double quantile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
-}
+using stats::percentile;  // the one percentile (NaN over no sample: the EXPECT_LTs below then fail)
 
 TEST(MpcSchemes, RtiTakesOneIterationPerSampleAndReportsTheKktResidualOfItsPlan) {
   const Params rti = with_scheme("rti");
@@ -134,10 +132,10 @@ TEST(MpcSchemes, RtiOptimalityLossIsBoundedAndTrackingMatchesSqp) {
     const LoopResult rti = fly(with_scheme("rti"), ref_fn, 600, 1.0);
     const LoopResult sqp = fly(with_scheme("sqp"), ref_fn, 600, 1.0);
     std::printf("%s: first-input error median %.2e p90 %.2e (sqp %.2e); RMS rti %.4f m, sqp %.4f m\n", name,
-                quantile(rti.u0_error, 0.5), quantile(rti.u0_error, 0.9), quantile(sqp.u0_error, 0.9), rti.rms_m,
+                percentile(rti.u0_error, 0.5), percentile(rti.u0_error, 0.9), percentile(sqp.u0_error, 0.9), rti.rms_m,
                 sqp.rms_m);
-    EXPECT_LT(quantile(sqp.u0_error, 0.9), 1e-4) << name;
-    EXPECT_LT(quantile(rti.u0_error, 0.5), 5e-2) << name;
+    EXPECT_LT(percentile(sqp.u0_error, 0.9), 1e-4) << name;
+    EXPECT_LT(percentile(rti.u0_error, 0.5), 5e-2) << name;
     EXPECT_LE(rti.rms_m, 1.05 * sqp.rms_m) << name;
   }
 }

@@ -1,7 +1,10 @@
 // Median RTT filter for delay compensation (see rtt_filter.hpp).
 #include "edgefly/mpc/rtt_filter.hpp"
 
+#include "edgefly/common/stats.hpp"
+
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -22,12 +25,7 @@ void RttFilter::add(double rtt_s) {
 double RttFilter::estimate() const {
   if (count_ < min_samples_) return NAN;
   std::array<double, kMaxWindow> v = ring_;  // on the stack: no allocation
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(count_ / 2);
-  std::nth_element(v.begin(), mid, v.begin() + static_cast<std::ptrdiff_t>(count_));
-  if (count_ % 2 == 1) return *mid;
-  const double hi = *mid;
-  const double lo = *std::max_element(v.begin(), mid);
-  return 0.5 * (lo + hi);
+  return stats::percentile_in_place(v.data(), v.data() + count_, 0.5);
 }
 
 }  // namespace edgefly::mpc

@@ -28,8 +28,8 @@ Tracking tracking_errors(const std::vector<std::pair<TimeNs, Eigen::Vector3d>>& 
     if (pt.after_settle) settled.push_back(pt.error_m);
     out.points.push_back(pt);
   }
-  out.error_m = summarize(all);
-  out.error_after_settle_m = summarize(settled);
+  out.error_m = stats::summarize(all);
+  out.error_after_settle_m = stats::summarize(settled);
   return out;
 }
 

@@ -5,7 +5,7 @@
 #pragma once
 
 #include "edgefly/common/types.hpp"
-#include "edgefly/recorder/stats.hpp"
+#include "edgefly/common/stats.hpp"
 
 #include <cstdint>
 #include <map>
@@ -27,8 +27,8 @@ struct TrackingPoint {
 
 struct Tracking {
   std::vector<TrackingPoint> points;  // in odometry order; samples without a reference are left out
-  Stats error_m;                      // over every point
-  Stats error_after_settle_m;         // over the points after settle (the verdicts' "after ramp")
+  stats::Stats error_m;                      // over every point
+  stats::Stats error_after_settle_m;         // over the points after settle (the verdicts' "after ramp")
 };
 
 /// The reference at an odometry stamp is the first reference grid point at or after it, if that is
@@ -45,7 +45,7 @@ bool chain_complete(double t_ttre_ms, double t_exec_ms, double t_tter_ms, double
 struct ChainStats {
   std::size_t commands = 0;  // commands the fraction is over
   std::size_t complete = 0;  // of those, with a complete timing chain
-  double fraction = kNoValue;  // complete / commands; NaN with no command
+  double fraction = stats::kNoValue;  // complete / commands; NaN with no command
 };
 
 /// complete must not exceed commands (std::invalid_argument).
@@ -57,7 +57,7 @@ ChainStats chain_fraction(const std::set<CommandKey>& seen, const std::set<Comma
 
 struct GapStats {
   std::size_t intervals = 0;  // gaps between consecutive commands the max is over
-  double max_ms = kNoValue;   // the longest; NaN with no interval (fewer than two commands)
+  double max_ms = stats::kNoValue;   // the longest; NaN with no interval (fewer than two commands)
   /// Folds one gap in; a NaN or negative gap (a clock stepped back) is refused: returns false.
   bool add(double gap_ms);
 };

@@ -1,18 +1,18 @@
-// recorder::summarize and percentile: the statistics behind every table and every verdict. An empty
+// stats::summarize and percentile: the statistics behind every table and every verdict. An empty
 // set has no statistic (NaN, count 0), never 0; NaN/Inf inputs are skipped and counted.
-#include "edgefly/recorder/stats.hpp"
-#include "edgefly/recorder/summary_json.hpp"
+#include "edgefly/common/stats.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <random>
 #include <stdexcept>
 #include <vector>
 
-namespace edgefly::recorder {
+namespace edgefly::stats {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -27,7 +27,7 @@ void expect_no_figures(const Stats& s) {
   EXPECT_TRUE(std::isnan(s.rms));
 }
 
-TEST(RecorderStats, AnEmptySetHasNoStatisticNotZero) {
+TEST(CommonStats, AnEmptySetHasNoStatisticNotZero) {
   const Stats s = summarize({});
   EXPECT_EQ(s.count, 0u);
   EXPECT_EQ(s.nonfinite, 0u);
@@ -37,7 +37,7 @@ TEST(RecorderStats, AnEmptySetHasNoStatisticNotZero) {
   expect_no_figures(Stats{});
 }
 
-TEST(RecorderStats, OneValueIsEveryFigure) {
+TEST(CommonStats, OneValueIsEveryFigure) {
   const Stats s = summarize({-2.5});
   EXPECT_EQ(s.count, 1u);
   EXPECT_DOUBLE_EQ(s.mean, -2.5);
@@ -49,7 +49,7 @@ TEST(RecorderStats, OneValueIsEveryFigure) {
   for (double q : {0.0, 0.3, 1.0}) EXPECT_DOUBLE_EQ(percentile({-2.5}, q), -2.5);
 }
 
-TEST(RecorderStats, TwoValuesInterpolateBetweenRanks) {
+TEST(CommonStats, TwoValuesInterpolateBetweenRanks) {
   const Stats s = summarize({3.0, 1.0});
   EXPECT_EQ(s.count, 2u);
   EXPECT_DOUBLE_EQ(s.mean, 2.0);
@@ -61,7 +61,7 @@ TEST(RecorderStats, TwoValuesInterpolateBetweenRanks) {
   EXPECT_DOUBLE_EQ(percentile({3.0, 1.0}, 0.25), 1.5);
 }
 
-TEST(RecorderStats, KnownQuantilesOfAShuffledRange) {
+TEST(CommonStats, KnownQuantilesOfAShuffledRange) {
   std::vector<double> v;
   for (int i = 0; i <= 100; ++i) v.push_back(i);
   std::mt19937 rng(7);
@@ -80,7 +80,7 @@ TEST(RecorderStats, KnownQuantilesOfAShuffledRange) {
   EXPECT_DOUBLE_EQ(percentile({10, 1, 9, 2, 8, 3, 7, 4, 6, 5}, 0.99), 9.91);
 }
 
-TEST(RecorderStats, NaNAndInfInputsAreSkippedAndCounted) {
+TEST(CommonStats, NaNAndInfInputsAreSkippedAndCounted) {
   const Stats s = summarize({1.0, kNaN, 3.0, kInf, -kInf});
   EXPECT_EQ(s.count, 2u);
   EXPECT_EQ(s.nonfinite, 3u);
@@ -101,12 +101,12 @@ TEST(RecorderStats, NaNAndInfInputsAreSkippedAndCounted) {
   EXPECT_TRUE(std::isnan(percentile({kNaN, -kInf}, 0.5)));
 }
 
-TEST(RecorderStats, PercentileRefusesAQuantileOutsideZeroToOne) {
+TEST(CommonStats, PercentileRefusesAQuantileOutsideZeroToOne) {
   for (double q : {-0.01, 1.01, 99.0, kNaN}) EXPECT_THROW(percentile({1.0, 2.0}, q), std::invalid_argument) << q;
   EXPECT_THROW(percentile({}, 2.0), std::invalid_argument);  // even with nothing to sort
 }
 
-TEST(RecorderStats, OrderOfTheInputDoesNotMatter) {
+TEST(CommonStats, OrderOfTheInputDoesNotMatter) {
   std::vector<double> v{0.3, 7.1, -2.0, 4.4, 4.4, 1e-3, 12.5, 0.0};
   const Stats a = summarize(v);
   std::reverse(v.begin(), v.end());
@@ -118,19 +118,18 @@ TEST(RecorderStats, OrderOfTheInputDoesNotMatter) {
   EXPECT_DOUBLE_EQ(a.min, -2.0);
 }
 
-TEST(RecorderStatsJson, AFigureOverNoSampleIsNullBesideItsCount) {
-  const nlohmann::json empty = stats_json(summarize({kNaN}));
-  const nlohmann::json parsed = nlohmann::json::parse(empty.dump());  // as summary.json's readers see it
-  EXPECT_EQ(parsed["count"], 0);
-  EXPECT_EQ(parsed["nonfinite"], 1);
-  for (const char* k : {"mean", "median", "p99", "max", "min", "rms"}) EXPECT_TRUE(parsed[k].is_null()) << k;
-  const nlohmann::json full = nlohmann::json::parse(stats_json(summarize({2.0, 4.0})).dump());
-  EXPECT_EQ(full["count"], 2);
-  EXPECT_EQ(full["nonfinite"], 0);
-  EXPECT_DOUBLE_EQ(full["mean"].get<double>(), 3.0);
-  EXPECT_DOUBLE_EQ(full["max"].get<double>(), 4.0);
-  EXPECT_FALSE(full["p99"].is_null());
+TEST(CommonStats, PercentileInPlaceIsTheSamePercentileOverAFixedBuffer) {
+  // The allocation-free form (the RTT filter's): same figures, NaN over nothing finite.
+  std::array<double, 6> buf{7.0, kNaN, 1.0, 4.0, kInf, 2.0};
+  EXPECT_DOUBLE_EQ(percentile_in_place(buf.data(), buf.data() + buf.size(), 0.5),
+                   percentile({7.0, kNaN, 1.0, 4.0, kInf, 2.0}, 0.5));
+  std::array<double, 4> even{4.0, 1.0, 3.0, 2.0};
+  EXPECT_DOUBLE_EQ(percentile_in_place(even.data(), even.data() + even.size(), 0.5), 2.5);
+  std::array<double, 2> none{kNaN, kInf};
+  EXPECT_TRUE(std::isnan(percentile_in_place(none.data(), none.data() + none.size(), 0.5)));
+  EXPECT_TRUE(std::isnan(percentile_in_place(none.data(), none.data(), 0.5)));  // an empty range
+  EXPECT_THROW(percentile_in_place(even.data(), even.data() + even.size(), 1.5), std::invalid_argument);
 }
 
 }  // namespace
-}  // namespace edgefly::recorder
+}  // namespace edgefly::stats
