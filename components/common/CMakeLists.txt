@@ -4,11 +4,12 @@ add_library(edgefly::types ALIAS edgefly_types)
 target_include_directories(edgefly_types INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(edgefly_types INTERFACE edgefly::wire_names Eigen3::Eigen)
 
-# edgefly_params: the declared-once configuration schema (YAML stays private).
+# edgefly_params: the declared-once configuration schema (YAML and JSON stay private; both are
+# written through their libraries, yaml-cpp's emitter and nlohmann, never by hand).
 add_library(edgefly_params STATIC src/params.cpp)
 add_library(edgefly::params ALIAS edgefly_params)
 target_include_directories(edgefly_params PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(edgefly_params PRIVATE yaml-cpp edgefly_warnings)
+target_link_libraries(edgefly_params PRIVATE yaml-cpp nlohmann_json::nlohmann_json edgefly_warnings)
 set_target_properties(edgefly_params PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # edgefly_stats: summary statistics and the one percentile implementation (NaN over no sample; no DDS).

@@ -1,6 +1,7 @@
 // params::Table: declarations, YAML loading, overrides, validation and documentation output.
 #include "edgefly/common/params.hpp"
 
+#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -303,100 +304,116 @@ std::string Table::markdown() const {
   return out.str();
 }
 
-std::string Table::yaml() const {
-  // Nested by the dotted path, keys in declaration order within each level.
-  struct Node {
-    std::vector<std::pair<std::string, Node>> children;
-    const Field* field = nullptr;
-    Node& child(const std::string& k) {
-      for (auto& [name, n] : children)
-        if (name == k) return n;
-      children.emplace_back(k, Node{});
-      return children.back().second;
-    }
-  };
-  Node root;
-  for (const auto& f : impl_->fields) {
-    Node* n = &root;
+namespace {
+
+// The declared keys as a tree by their dotted path, children in declaration order (YAML output) and
+// looked up by name (the JSON schema sorts them, as nlohmann's object does).
+struct KeyTree {
+  std::vector<std::pair<std::string, KeyTree>> children;
+  const Field* field = nullptr;
+  KeyTree& child(const std::string& k) {
+    for (auto& [name, n] : children)
+      if (name == k) return n;
+    children.emplace_back(k, KeyTree{});
+    return children.back().second;
+  }
+};
+
+KeyTree key_tree(const std::vector<Field>& fields) {
+  KeyTree root;
+  for (const auto& f : fields) {
+    KeyTree* n = &root;
     std::stringstream ss(f.key);
     for (std::string p; std::getline(ss, p, '.');) n = &n->child(p);
     n->field = &f;
   }
-  std::ostringstream out;
-  std::function<void(const Node&, int)> emit = [&](const Node& n, int depth) {
-    for (const auto& [k, child] : n.children) {
-      out << std::string(static_cast<std::size_t>(depth) * 2, ' ') << k << ":";
-      if (child.field) {
-        out << " " << value_text(*child.field) << "\n";
-      } else {
-        out << "\n";
-        emit(child, depth + 1);
-      }
-    }
+  return root;
+}
+
+// A field's current value through yaml-cpp's emitter: strings double-quoted and escaped (a value
+// with a newline, a quote or a backslash loads back unchanged), lists in flow style.
+void emit_value(YAML::Emitter& e, const Field& f) {
+  switch (f.kind) {
+    case Kind::kDouble: e << *static_cast<double*>(f.ptr); break;
+    case Kind::kInt: e << *static_cast<int*>(f.ptr); break;
+    case Kind::kBool: e << *static_cast<bool*>(f.ptr); break;
+    case Kind::kString: e << YAML::DoubleQuoted << *static_cast<std::string*>(f.ptr); break;
+    case Kind::kDoubleList:
+      e << YAML::Flow << YAML::BeginSeq;
+      for (double v : *static_cast<std::vector<double>*>(f.ptr)) e << v;
+      e << YAML::EndSeq;
+      break;
+  }
+}
+
+void emit_yaml(YAML::Emitter& e, const KeyTree& n) {
+  e << YAML::BeginMap;
+  for (const auto& [k, child] : n.children) {
+    e << YAML::Key << k << YAML::Value;
+    if (child.field)
+      emit_value(e, *child.field);
+    else
+      emit_yaml(e, child);
+  }
+  e << YAML::EndMap;
+}
+
+// Bounds beyond int's range are the "no bound" defaults of add(); they are left out of the schema.
+bool has_bound(double v) { return std::isfinite(v) && v > -2147483648.0 && v < 2147483647.0; }
+
+nlohmann::json bound(const Field& f, double v) {
+  if (f.kind == Kind::kInt) return static_cast<long long>(v);
+  return v;
+}
+
+nlohmann::json field_schema(const Field& f) {
+  nlohmann::json o = {{"description", f.help}};
+  const auto bounds = [&](nlohmann::json& into) {
+    if (has_bound(f.min)) into["minimum"] = bound(f, f.min);
+    if (has_bound(f.max)) into["maximum"] = bound(f, f.max);
   };
-  emit(root, 0);
-  return out.str();
+  switch (f.kind) {
+    case Kind::kDouble: o["type"] = "number"; bounds(o); break;
+    case Kind::kInt: o["type"] = "integer"; bounds(o); break;
+    case Kind::kBool: o["type"] = "boolean"; break;
+    case Kind::kString:
+      o["type"] = "string";
+      if (!f.choices.empty()) o["enum"] = f.choices;
+      break;
+    case Kind::kDoubleList: {
+      nlohmann::json items = {{"type", "number"}};
+      bounds(items);
+      o["type"] = "array";
+      o["items"] = items;
+      if (f.size) o["minItems"] = o["maxItems"] = f.size;
+      break;
+    }
+  }
+  return o;
+}
+
+nlohmann::json object_schema(const KeyTree& n) {
+  if (n.field) return field_schema(*n.field);
+  nlohmann::json props = nlohmann::json::object();
+  for (const auto& [k, child] : n.children) props[k] = object_schema(child);
+  return {{"type", "object"}, {"additionalProperties", false}, {"properties", props}};
+}
+
+}  // namespace
+
+std::string Table::yaml() const {
+  if (impl_->fields.empty()) return "";
+  YAML::Emitter e;
+  e.SetDoublePrecision(12);  // what a run used, readable (0.1, not 0.10000000000000001)
+  emit_yaml(e, key_tree(impl_->fields));
+  if (!e.good()) throw std::logic_error("params: YAML emitter: " + e.GetLastError());
+  return std::string(e.c_str()) + "\n";
 }
 
 std::string Table::json_schema() const {
-  // Build a nested tree of objects keyed by the dotted path.
-  struct Node {
-    std::map<std::string, Node> children;
-    const Field* field = nullptr;
-  };
-  Node root;
-  for (const auto& f : impl_->fields) {
-    Node* n = &root;
-    std::stringstream ss(f.key);
-    for (std::string p; std::getline(ss, p, '.');) n = &n->children[p];
-    n->field = &f;
-  }
-  const auto esc = [](const std::string& s) {
-    std::string o;
-    for (char c : s) o += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
-    return o;
-  };
-  std::function<std::string(const Node&, int)> emit = [&](const Node& n, int depth) -> std::string {
-    const std::string ind(static_cast<std::size_t>(depth) * 2, ' ');
-    std::ostringstream o;
-    if (const Field* f = n.field) {
-      o << "{\"description\": \"" << esc(f->help) << "\"";
-      const auto bounds = [&](const std::string& pre) {
-        if (std::isfinite(f->min) && f->min > -2147483648.0) o << pre << "\"minimum\": " << fmt_double(f->min);
-        if (std::isfinite(f->max) && f->max < 2147483647.0) o << pre << "\"maximum\": " << fmt_double(f->max);
-      };
-      switch (f->kind) {
-        case Kind::kDouble: o << ", \"type\": \"number\""; bounds(", "); break;
-        case Kind::kInt: o << ", \"type\": \"integer\""; bounds(", "); break;
-        case Kind::kBool: o << ", \"type\": \"boolean\""; break;
-        case Kind::kString:
-          o << ", \"type\": \"string\"";
-          if (!f->choices.empty()) {
-            o << ", \"enum\": [";
-            for (std::size_t i = 0; i < f->choices.size(); ++i) o << (i ? ", " : "") << "\"" << esc(f->choices[i]) << "\"";
-            o << "]";
-          }
-          break;
-        case Kind::kDoubleList:
-          o << ", \"type\": \"array\", \"items\": {\"type\": \"number\"";
-          bounds(", ");
-          o << "}";
-          if (f->size) o << ", \"minItems\": " << f->size << ", \"maxItems\": " << f->size;
-          break;
-      }
-      o << "}";
-      return o.str();
-    }
-    o << "{\"type\": \"object\", \"additionalProperties\": false, \"properties\": {\n";
-    std::size_t i = 0;
-    for (const auto& [k, child] : n.children) {
-      o << ind << "  \"" << k << "\": " << emit(child, depth + 1) << (++i < n.children.size() ? ",\n" : "\n");
-    }
-    o << ind << "}}";
-    return o.str();
-  };
-  const std::string body = emit(root, 0);
-  return "{\"$schema\": \"http://json-schema.org/draft-07/schema#\", " + body.substr(1) + "\n";
+  nlohmann::json schema = object_schema(key_tree(impl_->fields));
+  schema["$schema"] = "http://json-schema.org/draft-07/schema#";
+  return schema.dump(2) + "\n";
 }
 
 std::vector<std::string> Table::keys() const {

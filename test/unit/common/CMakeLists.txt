@@ -1,5 +1,7 @@
 add_executable(common_params_test test_params.cpp)
-target_link_libraries(common_params_test PRIVATE edgefly::params GTest::gtest_main edgefly_warnings)
+# nlohmann and yaml-cpp: the schema and the printed YAML are parsed back with the libraries that wrote them.
+target_link_libraries(common_params_test PRIVATE edgefly::params nlohmann_json::nlohmann_json yaml-cpp GTest::gtest_main
+                      edgefly_warnings)
 gtest_discover_tests(common_params_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" LABELS unit)
 # Metrics text exposition and clocks/pacing (edgefly_common; no DDS is started).
 add_executable(common_metrics_test test_metrics.cpp)

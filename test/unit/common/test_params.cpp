@@ -2,6 +2,8 @@
 #include "edgefly/common/params.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include <fstream>
 
@@ -94,10 +96,79 @@ TEST(CommonParams, JsonSchemaCarriesRangesAndEnums) {
   Sample s;
   Table t;
   s.bind(t);
-  const std::string js = t.json_schema();
-  EXPECT_NE(js.find("\"minimum\": 1, \"maximum\": 1000"), std::string::npos) << js;
-  EXPECT_NE(js.find("\"enum\": [\"a\", \"b\"]"), std::string::npos);
-  EXPECT_NE(js.find("\"additionalProperties\": false"), std::string::npos);
+  const nlohmann::json js = nlohmann::json::parse(t.json_schema());
+  EXPECT_EQ(js["$schema"], "http://json-schema.org/draft-07/schema#");
+  EXPECT_EQ(js["type"], "object");
+  EXPECT_EQ(js["additionalProperties"], false);
+  const nlohmann::json& loop = js["properties"]["loop"];
+  EXPECT_EQ(loop["additionalProperties"], false);
+  EXPECT_EQ(loop["properties"]["rate_hz"]["type"], "number");
+  EXPECT_DOUBLE_EQ(loop["properties"]["rate_hz"]["minimum"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(loop["properties"]["rate_hz"]["maximum"].get<double>(), 1000.0);
+  EXPECT_EQ(loop["properties"]["n"]["type"], "integer");
+  EXPECT_TRUE(loop["properties"]["n"]["minimum"].is_number_integer());  // 1, not 1.0, for an integer key
+  EXPECT_EQ(loop["properties"]["n"]["maximum"], 400);
+  EXPECT_EQ(js["properties"]["mode"]["enum"], nlohmann::json::array({"a", "b"}));
+  EXPECT_EQ(js["properties"]["on"]["type"], "boolean");
+  const nlohmann::json& w = js["properties"]["weights"];
+  EXPECT_EQ(w["type"], "array");
+  EXPECT_EQ(w["minItems"], 3);
+  EXPECT_EQ(w["maxItems"], 3);
+  EXPECT_DOUBLE_EQ(w["items"]["maximum"].get<double>(), 10.0);
+  // A key without bounds carries none (add()'s defaults are "no bound", not a number).
+  Table u;
+  double free_value = 0.0;
+  u.add("free", &free_value, "unbounded");
+  const nlohmann::json ju = nlohmann::json::parse(u.json_schema());
+  EXPECT_FALSE(ju["properties"]["free"].contains("minimum"));
+  EXPECT_FALSE(ju["properties"]["free"].contains("maximum"));
+}
+
+// A help text or a string value with a newline, quotes and backslashes: the JSON schema (the Helm
+// values schema's source) and the printed YAML (--print-config) are written by nlohmann and by
+// yaml-cpp's emitter, so both parse back, with the same libraries, to exactly what was declared.
+TEST(CommonParams, NewlinesQuotesAndBackslashesRoundTripThroughJsonAndYaml) {
+  const std::string awkward = "first line\nsecond \"quoted\" 'single' C:\\path\\ \\n not a newline\t: # {x}";
+  std::string text = awkward, plain = "plain";
+  double gain = 0.5;
+  std::vector<double> list{0.1, -2.0, 3e-9};
+  Table t;
+  t.add("meta.text", &text, awkward);
+  t.add("meta.plain", &plain, "a \"mode\"\nwith choices", {"plain", awkward});
+  t.add("gain", &gain, "help\\with\\backslashes\r\n", 0.0, 1.0);
+  t.add("list", &list, "numbers", 3);
+
+  nlohmann::json js;
+  ASSERT_NO_THROW(js = nlohmann::json::parse(t.json_schema())) << t.json_schema();
+  EXPECT_EQ(js["properties"]["meta"]["properties"]["text"]["description"], awkward);
+  EXPECT_EQ(js["properties"]["meta"]["properties"]["plain"]["description"], "a \"mode\"\nwith choices");
+  EXPECT_EQ(js["properties"]["meta"]["properties"]["plain"]["enum"][1], awkward);
+  EXPECT_EQ(js["properties"]["gain"]["description"], "help\\with\\backslashes\r\n");
+
+  const std::string yaml = t.yaml();
+  YAML::Node doc;
+  ASSERT_NO_THROW(doc = YAML::Load(yaml)) << yaml;
+  EXPECT_EQ(doc["meta"]["text"].as<std::string>(), awkward) << yaml;
+  EXPECT_EQ(doc["meta"]["plain"].as<std::string>(), "plain");
+  EXPECT_DOUBLE_EQ(doc["gain"].as<double>(), 0.5);
+  ASSERT_EQ(doc["list"].size(), 3u);
+  EXPECT_DOUBLE_EQ(doc["list"][2].as<double>(), 3e-9);
+  // And through the table's own loader: the same values, printed the same.
+  std::string text_b, plain_b;
+  double gain_b = 0.0;
+  std::vector<double> list_b;
+  Table tb;
+  tb.add("meta.text", &text_b, awkward);
+  tb.add("meta.plain", &plain_b, "a \"mode\"\nwith choices", {"plain", awkward});
+  tb.add("gain", &gain_b, "help\\with\\backslashes\r\n", 0.0, 1.0);
+  tb.add("list", &list_b, "numbers", 3);
+  ASSERT_TRUE(tb.load_yaml_string(yaml).empty()) << yaml;
+  EXPECT_EQ(text_b, awkward);
+  EXPECT_EQ(list_b, list);
+  EXPECT_EQ(tb.yaml(), yaml);
+  // Positive control for the parse checks above: the hand-written escaping this replaced (quote and
+  // backslash only) left the newline raw, which is not JSON.
+  EXPECT_THROW(nlohmann::json::parse("{\"description\": \"first line\nsecond\"}"), nlohmann::json::parse_error);
 }
 
 // A profile on top of a base config (--config base --config profile): the later file overrides the
