@@ -14,7 +14,5 @@ endfunction()
 
 add_subdirectory(common)
 foreach(component IN LISTS EDGEFLY_COMPONENTS)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
-    add_subdirectory(${component})
-  endif()
+  add_subdirectory(${component})
 endforeach()

@@ -9,9 +9,7 @@ add_subdirectory(tools/udp_pingpong)
 add_subdirectory(tools/dds_pingpong)
 add_subdirectory(tools/rogue)
 foreach(dir IN ITEMS unit integration system fuzz sanitize)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
+  add_subdirectory(${dir})
 endforeach()
 
 # The rule that tells a host stall from a fault (test/tools/stalls.py) and check_run.py's verdicts,

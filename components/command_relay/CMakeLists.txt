@@ -2,6 +2,4 @@
 # The core holds validation, plan playback, the state machine and the timing chain; the node
 # (DDS I/O) is added beside it.
 add_subdirectory(core)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/node/CMakeLists.txt)
-  add_subdirectory(node)
-endif()
+add_subdirectory(node)

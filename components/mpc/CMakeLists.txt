@@ -31,7 +31,5 @@ if(EDGEFLY_BUILD_BENCHMARKS AND "state_publisher" IN_LIST EDGEFLY_COMPONENTS
    AND "reference_generator" IN_LIST EDGEFLY_COMPONENTS AND "tools" IN_LIST EDGEFLY_COMPONENTS)
   add_subdirectory(bench)
 endif()
-# The node needs the DDS plumbing of edgefly::common (absent in core-only builds).
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/node/CMakeLists.txt AND TARGET edgefly::common)
-  add_subdirectory(node)
-endif()
+# The DDS node (edgefly-mpc) over edgefly::common.
+add_subdirectory(node)

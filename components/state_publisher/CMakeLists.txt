@@ -1,6 +1,6 @@
 # state_publisher: the simulated vehicle (replaces Gazebo + RotorS). The core library holds the
 # URDF loader, rigid-body physics, onboard attitude controller and command admission; the DDS
-# node and main are added here by the lead.
+# node and its main are in node/.
 add_library(edgefly_vehicle_core STATIC
   core/src/urdf_loader.cpp
   core/src/multirotor_dynamics.cpp
@@ -20,6 +20,4 @@ install(TARGETS edgefly_vehicle_core ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
 # The shipped airframes, next to the binaries that load them.
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/bringup/urdf/ DESTINATION ${CMAKE_INSTALL_DATADIR}/edgefly/urdf
   FILES_MATCHING PATTERN "*.urdf")
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/node/CMakeLists.txt)
-  add_subdirectory(node)
-endif()
+add_subdirectory(node)

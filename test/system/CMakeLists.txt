@@ -19,9 +19,7 @@ foreach(t IN ITEMS api_schemas k8s_validator dashboard test_loop)
   set_tests_properties(system.helm.${t} PROPERTIES LABELS system TIMEOUT 600 SKIP_RETURN_CODE 77)
 endforeach()
 add_subdirectory(security)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fleet/CMakeLists.txt)
-  add_subdirectory(fleet)
-endif()
+add_subdirectory(fleet)
 
 # docker compose system tests (containers/, docs/deploy-docker.md). The first one builds the image
 # (containers/build-images: offline base when needed; cached afterwards), hence the timeout (per
