@@ -28,9 +28,6 @@ set -u
 mpcs=${EDGEFLY_TEST_MPC:-}
 relay=${EDGEFLY_TEST_RELAY:-}
 D=$EDGEFLY_TEST_DURATION_S W=$EDGEFLY_TEST_WINDOW_S want=$EDGEFLY_TEST_STATE
-# The relay's state numbers (edgefly_relay_state): 0 WAIT 1 NOMINAL 2 COAST 3 FALLBACK 4 LAND 5 DISARMED.
-want_num=$(awk -v s="$want" 'BEGIN { n = split("WAIT NOMINAL COAST FALLBACK LAND DISARMED", a, " ");
-  for (i = 1; i <= n; i++) if (a[i] == s) { print i - 1; exit } print -1 }')
 fails=0
 ok() { echo "test-loop: ok   $*"; }
 bad() { echo "test-loop: FAIL $*"; fails=$((fails + 1)); }
@@ -162,7 +159,7 @@ judge() {
   fi
 
   # --- The components' own endpoints, scraped at the window's start and after the recording.
-  local e name t_1 t_2 dt h1 h2 v1 v2 rate what min sp1 sp2
+  local e name t_1 t_2 dt h1 h2 v1 v2 rate what min sp1 sp2 legend want_num
   for e in $mpcs ${relay:+relay=$relay}; do
     name=${e%%=*}
     t_1=$(awk -v n="$name" '$1 == 1 && $2 == n { print $3 }' "$s/times" 2>/dev/null)
@@ -173,8 +170,17 @@ judge() {
     if [ "$name" = relay ]; then
       if [ "$h1" = "200 $want" ] && [ "$h2" = "200 $want" ]; then ok "relay /healthz '200 $want' at both scrapes"
       else bad "relay /healthz: '${h1:-nothing}' then '${h2:-nothing}' (want '200 $want' both times)"; fi
+      # The state's number from the relay itself: the HELP text of its edgefly_relay_state gauge is
+      # the legend "0 WAIT 1 NOMINAL ..." that the build generates from the IDL constants
+      # (RelayStatus_Constants::STATE_*), so this script holds no copy of the names.
+      legend=$(awk '$1 == "#" && $2 == "HELP" && $3 == "edgefly_relay_state" {
+          for (i = 4; i <= NF; i++) printf "%s%s", $i, (i < NF ? " " : ""); exit }' "$s/1-$name.metrics" 2>/dev/null)
+      want_num=$(awk -v s="$want" -v l="$legend" 'BEGIN { n = split(l, a, " ");
+          for (i = 2; i <= n; i += 2) if (a[i] == s) { print a[i - 1]; exit } print "none" }')
       v1=$(metric edgefly_relay_state "$s/1-$name.metrics") v2=$(metric edgefly_relay_state "$s/2-$name.metrics")
-      if [ "$v1" = "$want_num" ] && [ "$v2" = "$want_num" ]; then ok "relay edgefly_relay_state $want_num ($want) at both scrapes"
+      if [ "$want_num" = none ]; then
+        bad "relay edgefly_relay_state not judged: no state $want in the relay's legend ('# HELP edgefly_relay_state ${legend:-...}' missing or without it)"
+      elif [ "$v1" = "$want_num" ] && [ "$v2" = "$want_num" ]; then ok "relay edgefly_relay_state $want_num ($want) at both scrapes"
       else bad "relay edgefly_relay_state $v1 then $v2 (want $want_num = $want)"; fi
       v1=$(metric edgefly_relay_commands_accepted_total "$s/1-$name.metrics") v2=$(metric edgefly_relay_commands_accepted_total "$s/2-$name.metrics")
       what="accepted commands" min=$EDGEFLY_TEST_MIN_COMMAND_HZ

@@ -12,6 +12,13 @@ import sys
 import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "..", "tools"))
+from wire_names import relay_state_names  # noqa: E402  (the IDL constants, as the relay's build reads them)
+
+# What the relay serves as the HELP text of edgefly_relay_state (kRelayStateLegend, generated from
+# the same IDL lines): the judge takes the state's number from it.
+RELAY_STATE_HELP = "# HELP edgefly_relay_state %s\n# TYPE edgefly_relay_state gauge\n" % " ".join(
+    "%d %s" % (i, n) for i, n in enumerate(relay_state_names()))
 SCRIPT = os.path.normpath(os.path.join(HERE, "..", "..", "..", "helm", "edgefly", "files", "test-loop.sh"))
 D, W = 15, 5
 ENV = {"EDGEFLY_TEST_VEHICLE": "uav1", "EDGEFLY_TEST_DURATION_S": str(D), "EDGEFLY_TEST_WINDOW_S": str(W),
@@ -23,7 +30,7 @@ ENV = {"EDGEFLY_TEST_VEHICLE": "uav1", "EDGEFLY_TEST_DURATION_S": str(D), "EDGEF
 
 def flight(state=lambda t: "NOMINAL", status_hz=20.0, status_end=None, cmd=lambda t: True, err=lambda t: 0.01,
            track=True, solves=(500, 1050), safe=(0, 0), mpc_health=("200 solving", "200 solving"),
-           relay_state=(1, 1), relay_health=("200 NOMINAL", "200 NOMINAL"), dur=D, scrapes=True):
+           relay_state=(1, 1), relay_health=("200 NOMINAL", "200 NOMINAL"), dur=D, scrapes=True, relay_help=True):
     """The files of one run folder (name -> text), shaped as edgefly-recorder and scrape() write them."""
     f = {}
     status_end = dur - 0.02 if status_end is None else status_end
@@ -60,7 +67,7 @@ def flight(state=lambda t: "NOMINAL", status_hz=20.0, status_end=None, cmd=lambd
             'edgefly_mpc_solve_time_us_bucket{vehicle="uav1",component="mpc",le="50"} 3\n' % (solves[n - 1], safe[n - 1]))
         f["scrapes/%d-mpc-a.metrics.code" % n] = "200\n"
         f["scrapes/%d-relay.healthz" % n] = relay_health[n - 1] + "\n"
-        f["scrapes/%d-relay.metrics" % n] = (
+        f["scrapes/%d-relay.metrics" % n] = (RELAY_STATE_HELP if relay_help else "") + (
             'edgefly_relay_state{vehicle="uav1",component="command_relay"} %d\n'
             'edgefly_relay_commands_accepted_total{vehicle="uav1",component="command_relay"} %d\n'
             'edgefly_relay_rtt_ms_count{vehicle="uav1",component="command_relay"} 7\n' % (relay_state[n - 1], 400 + (n - 1) * 550))
@@ -88,6 +95,8 @@ CASES = [
      "mpc-a /healthz: '200 solving' then '503"),
     ("MPC publishes a safe plan", flight(safe=(0, 1)), "published 1 hover safe plans"),
     ("relay gauge in COAST at a scrape", flight(relay_state=(1, 2)), "relay edgefly_relay_state 1 then 2"),
+    ("relay /metrics without the state legend", flight(relay_help=False),
+     "relay edgefly_relay_state not judged: no state NOMINAL in the relay's legend"),
     ("relay /healthz answers FALLBACK", flight(relay_health=("200 NOMINAL", "200 FALLBACK")), "relay /healthz: '200 NOMINAL' then '200 FALLBACK'"),
 ]
 
@@ -148,7 +157,7 @@ def live_case(tmp):
             fh.write(text)
     out = os.path.join(tmp, "live-run")
     mpc = Endpoint("solving", "edgefly_mpc_solves_total", 100, 'edgefly_mpc_safe_plans_total{vehicle="uav1"} 0\n')
-    relay = Endpoint("NOMINAL", "edgefly_relay_commands_accepted_total", 100, 'edgefly_relay_state{vehicle="uav1"} 1\n')
+    relay = Endpoint("NOMINAL", "edgefly_relay_commands_accepted_total", 100, 'edgefly_relay_state{vehicle="uav1"} 1\n' + RELAY_STATE_HELP)
     try:
         env = dict(os.environ, **ENV)
         env.update({"EDGEFLY_TEST_DURATION_S": str(dur), "EDGEFLY_TEST_WINDOW_S": str(win), "EDGEFLY_TEST_OUT": out,
