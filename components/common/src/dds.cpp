@@ -143,15 +143,15 @@ void apply_security(const ParticipantOptions& o, const std::string& role, fdds::
                                [](const auto& p) { return p.name().rfind("dds.sec.", 0) == 0; }),
                 props.end());
     // Missing files are reported by the checks below, all at once and with the fix.
-    const auto uri = [&](const std::string& file) { return "file://" + (dir / file).string(); };
+    const security::Material files = security::material_in(dir.string(), who);
     props.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
-    props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", uri("ca_cert.pem"));
-    props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(who + "_cert.pem"));
-    props.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", uri(who + "_key.pem"));
+    props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", files.identity_ca);
+    props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", files.identity_certificate);
+    props.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", files.private_key);
     props.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
-    props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", uri("ca_cert.pem"));
-    props.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", uri("governance.smime"));
-    props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", uri(who + "_permissions.smime"));
+    props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", files.permissions_ca);
+    props.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", files.governance);
+    props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", files.permissions);
     props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
   }
   // Check whatever security Fast DDS will load (ours or an XML profile's) before it does: it reports

@@ -362,6 +362,17 @@ class Checker {
 
 }  // namespace
 
+Material material_in(const std::string& dir, const std::string& role) {
+  const auto uri = [&](const std::string& file) { return "file://" + (std::filesystem::path(dir) / file).string(); };
+  Material m;
+  m.identity_ca = m.permissions_ca = uri("ca_cert.pem");
+  m.identity_certificate = uri(role + "_cert.pem");
+  m.private_key = uri(role + "_key.pem");
+  m.governance = uri("governance.smime");
+  m.permissions = uri(role + "_permissions.smime");
+  return m;
+}
+
 std::vector<std::string> find_problems(const Material& material, int domain_id, std::time_t now_s) {
   ERR_clear_error();
   return Checker(material, domain_id, now_s).run();

@@ -50,3 +50,8 @@ gtest_discover_tests(common_convert_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[
 add_executable(common_stats_test test_stats.cpp)
 target_link_libraries(common_stats_test PRIVATE edgefly::stats GTest::gtest_main edgefly_warnings)
 gtest_discover_tests(common_stats_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" LABELS unit)
+
+# scripts/check-pki: the thin call of edgefly-check-pki (the same security checks) on PKIs made here.
+add_test(NAME unit.common.check_pki COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_pki.sh ${PROJECT_SOURCE_DIR}
+  ${PROJECT_BINARY_DIR}/bin)
+set_tests_properties(unit.common.check_pki PROPERTIES LABELS "unit;security" TIMEOUT 300)

@@ -21,6 +21,10 @@ struct Material {
   std::string permissions;           // Access-Permissions.permissions
 };
 
+/// The material of `role` in a folder made by scripts/make-pki, as file:// URIs: ca_cert.pem (both
+/// CAs), <role>_cert.pem, <role>_key.pem, governance.smime, <role>_permissions.smime.
+Material material_in(const std::string& dir, const std::string& role);
+
 /// Every problem found, one line each, naming the file, the problem and the fix (empty = none).
 /// Checks: file:// URIs, readable files, certificate validity at now_s (UNIX s), identity certificate
 /// signed by identity_ca, private key matches the certificate, governance and permissions signed by
