@@ -4,12 +4,20 @@ add_library(edgefly::types ALIAS edgefly_types)
 target_include_directories(edgefly_types INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(edgefly_types INTERFACE edgefly::wire_names Eigen3::Eigen)
 
-# edgefly_params: the declared-once configuration schema (YAML stays private).
+# edgefly_params: the declared-once configuration schema (YAML and JSON stay private; both are
+# written through their libraries, yaml-cpp's emitter and nlohmann, never by hand).
 add_library(edgefly_params STATIC src/params.cpp)
 add_library(edgefly::params ALIAS edgefly_params)
 target_include_directories(edgefly_params PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(edgefly_params PRIVATE yaml-cpp edgefly_warnings)
+target_link_libraries(edgefly_params PRIVATE yaml-cpp nlohmann_json::nlohmann_json edgefly_warnings)
 set_target_properties(edgefly_params PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# edgefly_stats: summary statistics and the one percentile implementation (NaN over no sample; no DDS).
+add_library(edgefly_stats STATIC src/stats.cpp)
+add_library(edgefly::stats ALIAS edgefly_stats)
+target_include_directories(edgefly_stats PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(edgefly_stats PRIVATE edgefly_warnings)
+set_target_properties(edgefly_stats PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # edgefly_host_id: which kernel (hence which clock) a stamp came from; used by cores and nodes.
 add_library(edgefly_host_id STATIC src/host_id.cpp)
@@ -54,6 +62,11 @@ add_library(edgefly_security STATIC src/security.cpp)
 add_library(edgefly::security ALIAS edgefly_security)
 target_include_directories(edgefly_security PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(edgefly_security PUBLIC edgefly::params PRIVATE OpenSSL::Crypto tinyxml2::tinyxml2 edgefly_warnings)
+# edgefly-check-pki: the same checks over a whole folder, every role (scripts/check-pki runs it).
+add_executable(edgefly-check-pki tools/check_pki_main.cpp)
+target_link_libraries(edgefly-check-pki PRIVATE edgefly::security edgefly_warnings)
+set_target_properties(edgefly-check-pki PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+install(TARGETS edgefly-check-pki RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # edgefly_convert: the wire contract, every IDL message <-> its domain type (both directions, one
 # file). Generated message types only, no DDS entities: the per-cycle allocation tests build it.

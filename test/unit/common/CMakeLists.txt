@@ -1,5 +1,7 @@
 add_executable(common_params_test test_params.cpp)
-target_link_libraries(common_params_test PRIVATE edgefly::params GTest::gtest_main edgefly_warnings)
+# nlohmann and yaml-cpp: the schema and the printed YAML are parsed back with the libraries that wrote them.
+target_link_libraries(common_params_test PRIVATE edgefly::params nlohmann_json::nlohmann_json yaml-cpp GTest::gtest_main
+                      edgefly_warnings)
 gtest_discover_tests(common_params_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" LABELS unit)
 # Metrics text exposition and clocks/pacing (edgefly_common; no DDS is started).
 add_executable(common_metrics_test test_metrics.cpp)
@@ -43,3 +45,13 @@ add_executable(common_convert_test test_convert.cpp)
 target_link_libraries(common_convert_test PRIVATE edgefly::convert GTest::gtest_main edgefly_warnings)
 target_compile_definitions(common_convert_test PRIVATE EDGEFLY_IDL_DIR="${PROJECT_SOURCE_DIR}/idl")
 gtest_discover_tests(common_convert_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" LABELS unit)
+
+# Summary statistics and the one percentile (NaN over no sample, NaN/Inf skipped and counted).
+add_executable(common_stats_test test_stats.cpp)
+target_link_libraries(common_stats_test PRIVATE edgefly::stats GTest::gtest_main edgefly_warnings)
+gtest_discover_tests(common_stats_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" LABELS unit)
+
+# scripts/check-pki: the thin call of edgefly-check-pki (the same security checks) on PKIs made here.
+add_test(NAME unit.common.check_pki COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_pki.sh ${PROJECT_SOURCE_DIR}
+  ${PROJECT_BINARY_DIR}/bin)
+set_tests_properties(unit.common.check_pki PROPERTIES LABELS "unit;security" TIMEOUT 300)
