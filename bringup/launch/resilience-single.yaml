@@ -33,8 +33,9 @@ processes:
     after: [discovery0, discovery1]
     ready: {http: "http://127.0.0.1:${VEHICLE_PORT}/healthz"}
   - name: mpc
-    command: [edgefly-mpc, --metrics-port, "${MPC_PORT}", --config, "${CFG}/mpc.yaml", --set, "${MPC_SET}",
-              --set, timing.clocks=synchronized]  # one host: the rogue's future-stamped odometry is refused
+    # The default independent clocks: the rogue's future-stamped odometry is refused by the stamp-jump
+    # check (max_odom_jump_s), which judges each clock against itself.
+    command: [edgefly-mpc, --metrics-port, "${MPC_PORT}", --config, "${CFG}/mpc.yaml", --set, "${MPC_SET}"]
     after: [discovery0, discovery1]
     ready: {http: "http://127.0.0.1:${MPC_PORT}/healthz"}
     restart: on-failure

@@ -139,6 +139,7 @@ struct MpcFleet::Impl {
       warn(s.where.ns + ": odometry rejected: " + s.cycle.describe_rejection());
       return;
     }
+    if (const std::string n = s.cycle.take_reanchor_notice(); !n.empty()) warn(s.where.ns + ": " + n);
     schedule_locked(s);
   }
 

@@ -81,6 +81,13 @@ std::string MpcCycle::describe_rejection() const {
   return gate_.describe(rejected_reason_, rejected_sample_, rejected_receive_ns_);
 }
 
+std::string MpcCycle::take_reanchor_notice() {
+  if (gate_.reanchors() == reanchors_seen_) return {};
+  reanchors_seen_ = gate_.reanchors();
+  return "odometry: the robot's stamps jumped and ran consistently for " + std::to_string(InputGate::kReanchorS) +
+         " s with no sample accepted; taken up as the robot clock's new timeline (a clock step, max_odom_jump_s)";
+}
+
 bool MpcCycle::convert_reference(const trajectory_msgs::msg::MultiDOFJointTrajectory& m) {
   ref_in_ok_ = convert::from_msg(m, ref_in_);
   return ref_in_ok_;

@@ -104,6 +104,7 @@ struct MpcNode::Impl {
       warn_log.warn(ctx.log(), "odometry rejected: {}", cycle.describe_rejection());
       return;
     }
+    if (const std::string n = cycle.take_reanchor_notice(); !n.empty()) ctx.log().warn("{}", n);
     cv.notify_one();
   }
 

@@ -644,7 +644,7 @@ def check_single(f, run):
         n, got = rep["commands"]["total"], sum(rej.values())
         c.check(f"relay commands rejected, all reasons (rogue sent {n})", got, got >= 0.9 * n, ">= 90 % of sent")
         sent = rep["odometry"]["by_expected_reason"]
-        for k in ("nonfinite", "order", "range"):
+        for k in ("nonfinite", "order", "range", "future"):  # future: the stamp-jump check, clocks independent
             got = d("mpc", "edgefly_mpc_odom_rejected_total", reason=k)
             c.check(f"mpc odometry rejected.{k} (rogue sent {sent.get(k, 0)})", int(got), got >= 0.9 * sent.get(k, 0),
                     ">= 90 % of sent")

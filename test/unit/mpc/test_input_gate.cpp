@@ -84,6 +84,7 @@ TEST(MpcInputGate, CrossClockChecksCanBeSwitchedOff) {
   GateParams p = synchronized();
   p.max_odom_age_s = 0.0;
   p.max_odom_future_s = 0.0;
+  p.max_odom_jump_s = 0.0;  // the receive times below run backwards: the jump check would see 2 h
   InputGate gate(p);
   // An hour apart on the two clocks: neither stale nor future; order still judged on the stamps.
   EXPECT_FALSE(gate.check_odometry(true, sample(kT0), kT0 + 3600'000 * kMs));
@@ -113,6 +114,58 @@ TEST(MpcInputGateClocks, IndependentClocksJudgeNoAgeAcrossThem) {
     // Order is still judged on the robot's stamps alone.
     EXPECT_EQ(independent.check_odometry(true, sample(kT0 + offset), kT0 + kMs), OdomReject::kOrder);
   }
+}
+
+// With independent clocks the cross-clock future check is off, so the gate judges each clock against
+// itself: a sample whose stamp advanced max_odom_jump_s more than the edge clock since the last accepted
+// one is refused as future. Before this check one such sample was accepted and every genuine sample
+// after it refused as out of order.
+TEST(MpcInputGateClocks, IndependentClocksRefuseAStampJumpAndKeepTheGenuineStream) {
+  for (const TimeNs offset : {5'000 * kMs, -3'600'000 * kMs}) {
+    InputGate gate{GateParams{}};
+    TimeNs robot = kT0 + offset, edge = kT0 + 3 * kMs;
+    for (int i = 0; i < 20; ++i, robot += 10 * kMs, edge += 10 * kMs)
+      EXPECT_FALSE(gate.check_odometry(true, sample(robot), edge)) << i;
+    // A rogue sample 10 s ahead of the robot's timeline.
+    const TimeNs rogue = robot + 10'000 * kMs;
+    EXPECT_EQ(gate.check_odometry(true, sample(rogue), edge), OdomReject::kFuture);
+    EXPECT_NE(gate.describe(OdomReject::kFuture, sample(rogue), edge).find("max_odom_jump_s"), std::string::npos);
+    // Positive control: the genuine stream goes on being accepted, the rogue interleaved with it refused each time.
+    for (int i = 0; i < 200; ++i, robot += 10 * kMs, edge += 10 * kMs) {
+      EXPECT_FALSE(gate.check_odometry(true, sample(robot), edge)) << i;
+      EXPECT_EQ(gate.check_odometry(true, sample(rogue + i * 10 * kMs), edge + kMs), OdomReject::kFuture) << i;
+    }
+    EXPECT_EQ(gate.rejected(OdomReject::kFuture), 201u);
+    EXPECT_EQ(gate.rejected().order, 0u);
+    EXPECT_EQ(gate.reanchors(), 0u);  // an interleaved rogue stream is never taken up
+    // Link delay that grows (a queue) or shrinks by less than max_odom_jump_s is no jump.
+    EXPECT_FALSE(gate.check_odometry(true, sample(robot), edge + 400 * kMs));
+    EXPECT_FALSE(gate.check_odometry(true, sample(robot + 10 * kMs), edge + 11 * kMs));
+    EXPECT_EQ(gate.rejected().total(), 201u);
+  }
+  // The check can be switched off (the control that it is this key that refuses).
+  GateParams off;
+  off.max_odom_jump_s = 0.0;
+  InputGate gate{off};
+  EXPECT_FALSE(gate.check_odometry(true, sample(kT0), kT0));
+  EXPECT_FALSE(gate.check_odometry(true, sample(kT0 + 10'000 * kMs), kT0 + 10 * kMs));
+}
+
+TEST(MpcInputGateClocks, ARobotClockStepIsTakenUpAfterOneSecondOfTheNewTimeline) {
+  InputGate gate{GateParams{}};
+  TimeNs robot = kT0, edge = kT0 + 7 * kMs;
+  for (int i = 0; i < 10; ++i, robot += 10 * kMs, edge += 10 * kMs) EXPECT_FALSE(gate.check_odometry(true, sample(robot), edge));
+  robot += 5'000 * kMs;  // the robot's clock steps 5 s forward (an NTP step)
+  int refused = 0;
+  for (int i = 0; i < 150; ++i, robot += 10 * kMs, edge += 10 * kMs) {
+    if (gate.check_odometry(true, sample(robot), edge)) {
+      ++refused;
+      EXPECT_LT(i, 101) << "still refused after kReanchorS";
+    }
+  }
+  EXPECT_EQ(refused, 100);  // 1 s of 100 Hz samples, then taken up
+  EXPECT_EQ(gate.reanchors(), 1u);
+  EXPECT_EQ(gate.rejected(OdomReject::kFuture), 100u);
 }
 
 TEST(MpcInputGateClocks, NoCrossClockDelayBeforeTheRelaysRtts) {

@@ -23,6 +23,11 @@ void bind(params::Table& t, GateParams& p) {
   t.add("max_odom_future_s", &p.max_odom_future_s,
         "odometry stamped further ahead of the edge clock is rejected (0 = off; only with timing.clocks synchronized)",
         0.0, 10.0);
+  t.add("max_odom_jump_s", &p.max_odom_jump_s,
+        "odometry whose stamp advanced this much more than the edge clock since the last accepted sample is "
+        "rejected as future, with any timing.clocks (each clock is judged against itself, so a clock offset "
+        "cancels); a robot clock step is taken up after 1 s of a consistent new timeline (0 = off)",
+        0.0, 10.0);
   t.add("odom_max_position_m", &p.odom_max_position_m, "odometry with |x|, |y| or |z| above this is rejected (range)",
         1.0, 1e9);
   t.add("odom_max_speed_mps", &p.odom_max_speed_mps, "odometry with |v_W| above this is rejected (range)", 0.1, 1e6);
@@ -99,7 +104,10 @@ std::optional<OdomReject> InputGate::check_odometry(bool finite, const OdometryS
     why = OdomReject::kRange;
   } else {
     const ClockChecks clocks = cross_clock(s.stamp_ns, receive_edge_ns);
+    const bool jumped = have_accepted_ && params_.max_odom_jump_s > 0 &&
+                        ns_to_s(jump_ns(s.stamp_ns, receive_edge_ns)) > params_.max_odom_jump_s;
     if (clocks.future) why = OdomReject::kFuture;
+    else if (jumped && !extends_candidate(s.stamp_ns, receive_edge_ns)) why = OdomReject::kFuture;
     else if (have_accepted_ && s.stamp_ns <= last_accepted_stamp_ns_) why = OdomReject::kOrder;
     else if (clocks.stale) why = OdomReject::kStale;
   }
@@ -108,8 +116,32 @@ std::optional<OdomReject> InputGate::check_odometry(bool finite, const OdometryS
     return why;
   }
   have_accepted_ = true;
+  have_candidate_ = false;
   last_accepted_stamp_ns_ = s.stamp_ns;
+  last_accepted_receive_ns_ = receive_edge_ns;
   return std::nullopt;
+}
+
+TimeNs InputGate::jump_ns(TimeNs stamp_robot_ns, TimeNs receive_edge_ns) const {
+  return (stamp_robot_ns - last_accepted_stamp_ns_) - (receive_edge_ns - last_accepted_receive_ns_);
+}
+
+bool InputGate::extends_candidate(TimeNs stamp_robot_ns, TimeNs receive_edge_ns) {
+  // Consistent with the candidate's newest sample: newer, and advanced with the edge clock within
+  // max_odom_jump_s. A lone rogue sample starts a candidate that the next genuine (accepted) sample ends.
+  const bool consistent =
+      have_candidate_ && stamp_robot_ns > candidate_stamp_ns_ &&
+      std::abs(ns_to_s((stamp_robot_ns - candidate_stamp_ns_) - (receive_edge_ns - candidate_receive_ns_))) <=
+          params_.max_odom_jump_s;
+  if (!consistent) {
+    have_candidate_ = true;
+    candidate_first_receive_ns_ = receive_edge_ns;
+  }
+  candidate_stamp_ns_ = stamp_robot_ns;
+  candidate_receive_ns_ = receive_edge_ns;
+  if (ns_to_s(receive_edge_ns - candidate_first_receive_ns_) < kReanchorS) return false;
+  ++reanchors_;
+  return true;
 }
 
 std::string InputGate::describe(OdomReject r, const OdometrySample& s, TimeNs receive_edge_ns) const {
@@ -124,8 +156,15 @@ std::string InputGate::describe(OdomReject r, const OdometrySample& s, TimeNs re
                     params_.odom_max_speed_mps);
       return text;
     case OdomReject::kFuture:
-      std::snprintf(text, sizeof text, "stamped %.3f s ahead of the edge clock (max_odom_future_s %.3f)",
-                    ns_to_s(s.stamp_ns - receive_edge_ns), params_.max_odom_future_s);
+      if (cross_clock(s.stamp_ns, receive_edge_ns).future) {
+        std::snprintf(text, sizeof text, "stamped %.3f s ahead of the edge clock (max_odom_future_s %.3f)",
+                      ns_to_s(s.stamp_ns - receive_edge_ns), params_.max_odom_future_s);
+      } else {
+        std::snprintf(text, sizeof text,
+                      "stamp jumped %.3f s ahead of the edge clock's advance since the last accepted sample "
+                      "(max_odom_jump_s %.3f)",
+                      ns_to_s(jump_ns(s.stamp_ns, receive_edge_ns)), params_.max_odom_jump_s);
+      }
       return text;
     case OdomReject::kOrder:
       std::snprintf(text, sizeof text, "stamp %lld not newer than the last accepted %lld",

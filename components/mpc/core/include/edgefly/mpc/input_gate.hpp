@@ -6,8 +6,12 @@
 //     range      |x|, |y| or |z| > odom_max_position_m, or |v_W| > odom_max_speed_mps: finite but
 //                implausible (a plan solved from it is within the input limits: the relay could not
 //                tell it from a good one)
-//     future     stamped more than max_odom_future_s ahead of the edge clock (one such sample would
-//                make every genuine sample after it "out of order"); only with timing.clocks synchronized
+//     future     stamped more than max_odom_future_s ahead of the edge clock (only with timing.clocks
+//                synchronized), or, with any clocks, a stamp jump: the robot's stamp advanced more than
+//                max_odom_jump_s beyond the edge time since the last accepted sample (each clock judged
+//                against itself). Accepted, one such sample would make every genuine sample after it
+//                "out of order". A robot clock that really stepped forward is taken up again once its new
+//                timeline has run consistently for kReanchorS with no sample accepted (reanchors()).
 //     order      stamp not newer than the last accepted (duplicates, reordering, replays)
 //     stale      older than max_odom_age_s on the edge clock; only with timing.clocks synchronized
 //   The rate limit: at most rate_hz solves, on the odometry stamps (solve_due: a token bucket).
@@ -41,6 +45,7 @@ struct GateParams {
   double rate_hz = 100.0;              // max solves per second (per vehicle), on odometry stamps
   double max_odom_age_s = 0.5;         // edge receive - odometry stamp beyond this: stale (0 = off)
   double max_odom_future_s = 0.5;      // odometry stamp - edge receive beyond this: future (0 = off)
+  double max_odom_jump_s = 0.5;        // robot stamp advance - edge receive advance beyond this: future (0 = off)
   double odom_max_position_m = 1e4;    // |x|, |y|, |z| beyond this: implausible
   double odom_max_speed_mps = 100.0;   // |v_W| beyond this: implausible
   std::string delay_source = "feedback";  // feedback (the relay's measured RTT), odom_age, fixed
@@ -61,6 +66,9 @@ class InputGate {
  public:
   /// Solves the rate limit's bucket holds: 2 absorbs stamp jitter up to half a period either way.
   static constexpr int kRateBurst = 2;
+  /// [s of edge time] How long a jumped timeline must run consistently, with no sample accepted,
+  /// before the gate takes it as the robot clock's new one.
+  static constexpr double kReanchorS = 1.0;
 
   /// Throws std::invalid_argument for a delay_source other than feedback, odom_age, fixed, a clocks
   /// other than independent, synchronized, and delay_source odom_age with independent clocks.
@@ -96,6 +104,8 @@ class InputGate {
   const OdomRejections& rejected() const { return rejected_; }
   std::uint64_t rejected(OdomReject r) const;
   std::uint64_t skipped_rate() const { return skipped_rate_; }
+  /// How often a jumped robot timeline was taken up (kReanchorS).
+  std::uint64_t reanchors() const { return reanchors_; }
   const RttFilter& rtt_filter() const { return rtt_; }
   const GateParams& params() const { return params_; }
 
@@ -109,6 +119,11 @@ class InputGate {
   /// two clocks meet.
   ClockChecks cross_clock(TimeNs stamp_robot_ns, TimeNs receive_edge_ns) const;
   bool implausible(const OdometrySample& s) const;
+  /// [ns] How far the robot's stamp advanced beyond the edge's receive time since the last accepted
+  /// sample: the offset between the clocks cancels, only a change of one-way delay or a clock step remains.
+  TimeNs jump_ns(TimeNs stamp_robot_ns, TimeNs receive_edge_ns) const;
+  /// A jumped sample extends the candidate timeline (or starts one); true once it has run kReanchorS.
+  bool extends_candidate(TimeNs stamp_robot_ns, TimeNs receive_edge_ns);
   std::uint64_t& counter(OdomReject r);
 
   GateParams params_;
@@ -120,6 +135,12 @@ class InputGate {
   std::uint64_t skipped_rate_ = 0;
   bool have_accepted_ = false;
   TimeNs last_accepted_stamp_ns_ = 0;
+  TimeNs last_accepted_receive_ns_ = 0;
+  bool have_candidate_ = false;        // a jumped timeline since the last accepted sample
+  TimeNs candidate_first_receive_ns_ = 0;
+  TimeNs candidate_stamp_ns_ = 0;      // its newest sample
+  TimeNs candidate_receive_ns_ = 0;
+  std::uint64_t reanchors_ = 0;
   bool have_rate_stamp_ = false;
   TimeNs rate_stamp_ns_ = 0;  // stamp of the last sample the rate limit judged
   TimeNs credit_ns_ = 0;      // the bucket, in stamp time: one solve costs one period

@@ -61,6 +61,8 @@ class MpcCycle {
   std::optional<OdomReject> on_odometry(const nav_msgs::msg::Odometry& m, TimeNs receive_edge_ns);
   /// A log line for the last refusal of on_odometry.
   std::string describe_rejection() const;
+  /// Once after the gate took up a jumped robot timeline (InputGate::reanchors): a log line; else "".
+  std::string take_reanchor_notice();
   /// Converts a reference message into the listener's scratch (reference listener only, no lock).
   bool convert_reference(const trajectory_msgs::msg::MultiDOFJointTrajectory& m);
   /// Under the lock, after convert_reference: its result becomes the current reference (ok) or is
@@ -98,6 +100,7 @@ class MpcCycle {
  private:
   Controller controller_;
   InputGate gate_;
+  std::uint64_t reanchors_seen_ = 0;
   CycleOptions options_;
 
   // input side (caller's lock)
