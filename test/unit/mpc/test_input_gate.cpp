@@ -116,9 +116,9 @@ TEST(MpcInputGateClocks, IndependentClocksJudgeNoAgeAcrossThem) {
   }
 }
 
-// With independent clocks the cross-clock future check is off, so the gate judges each clock against
-// itself: a sample whose stamp advanced max_odom_jump_s more than the edge clock since the last accepted
-// one is refused as future. Before this check one such sample was accepted and every genuine sample
+// With independent clocks the cross-clock future check is off, so the gate judges the lag (edge receive
+// minus robot stamp) against the smallest lag it accepted: a sample whose lag is max_odom_jump_s below it
+// is refused as future, whatever the clock offset. Before this check one such sample was accepted and every genuine sample
 // after it refused as out of order.
 TEST(MpcInputGateClocks, IndependentClocksRefuseAStampJumpAndKeepTheGenuineStream) {
   for (const TimeNs offset : {5'000 * kMs, -3'600'000 * kMs}) {
@@ -138,10 +138,16 @@ TEST(MpcInputGateClocks, IndependentClocksRefuseAStampJumpAndKeepTheGenuineStrea
     EXPECT_EQ(gate.rejected(OdomReject::kFuture), 201u);
     EXPECT_EQ(gate.rejected().order, 0u);
     EXPECT_EQ(gate.reanchors(), 0u);  // an interleaved rogue stream is never taken up
-    // Link delay that grows (a queue) or shrinks by less than max_odom_jump_s is no jump.
-    EXPECT_FALSE(gate.check_odometry(true, sample(robot), edge + 400 * kMs));
-    EXPECT_FALSE(gate.check_odometry(true, sample(robot + 10 * kMs), edge + 11 * kMs));
+    // A drained backlog is no jump: a sample 2 s late (a hung MPC's socket buffer after SIGCONT), then
+    // fresh ones again. Judged against the last sample's lag the fresh one would look 2 s ahead; judged
+    // against the smallest lag it is not.
+    EXPECT_FALSE(gate.check_odometry(true, sample(robot), edge + 2'000 * kMs));
+    EXPECT_FALSE(gate.check_odometry(true, sample(robot + 10 * kMs), edge + 2'001 * kMs));
+    robot += 2'010 * kMs, edge += 2'010 * kMs;
+    for (int i = 0; i < 20; ++i, robot += 10 * kMs, edge += 10 * kMs)
+      EXPECT_FALSE(gate.check_odometry(true, sample(robot), edge)) << i;
     EXPECT_EQ(gate.rejected().total(), 201u);
+    EXPECT_EQ(gate.reanchors(), 0u);
   }
   // The check can be switched off (the control that it is this key that refuses).
   GateParams off;
@@ -149,6 +155,14 @@ TEST(MpcInputGateClocks, IndependentClocksRefuseAStampJumpAndKeepTheGenuineStrea
   InputGate gate{off};
   EXPECT_FALSE(gate.check_odometry(true, sample(kT0), kT0));
   EXPECT_FALSE(gate.check_odometry(true, sample(kT0 + 10'000 * kMs), kT0 + 10 * kMs));
+}
+
+TEST(MpcInputGateClocks, ADriftingRobotClockIsNoJump) {
+  // 200 ppm fast for 2 hours of 100 Hz samples: the lag falls by 1.44 s in all, 2 us per sample.
+  InputGate gate{GateParams{}};
+  TimeNs robot = kT0, edge = kT0 + 5 * kMs;
+  for (int i = 0; i < 720'000; ++i, robot += 10'002'000, edge += 10 * kMs) ASSERT_FALSE(gate.check_odometry(true, sample(robot), edge)) << i;
+  EXPECT_EQ(gate.rejected().total(), 0u);
 }
 
 TEST(MpcInputGateClocks, ARobotClockStepIsTakenUpAfterOneSecondOfTheNewTimeline) {

@@ -98,16 +98,17 @@ std::uint64_t InputGate::rejected(OdomReject r) const { return rejected_.*kCount
 
 std::optional<OdomReject> InputGate::check_odometry(bool finite, const OdometrySample& s, TimeNs receive_edge_ns) {
   std::optional<OdomReject> why;
+  bool reanchored = false;
   if (!finite) {
     why = OdomReject::kNonFinite;
   } else if (implausible(s)) {
     why = OdomReject::kRange;
   } else {
     const ClockChecks clocks = cross_clock(s.stamp_ns, receive_edge_ns);
-    const bool jumped = have_accepted_ && params_.max_odom_jump_s > 0 &&
+    const bool jumped = have_min_lag_ && params_.max_odom_jump_s > 0 &&
                         ns_to_s(jump_ns(s.stamp_ns, receive_edge_ns)) > params_.max_odom_jump_s;
     if (clocks.future) why = OdomReject::kFuture;
-    else if (jumped && !extends_candidate(s.stamp_ns, receive_edge_ns)) why = OdomReject::kFuture;
+    else if (jumped && !(reanchored = extends_candidate(s.stamp_ns, receive_edge_ns))) why = OdomReject::kFuture;
     else if (have_accepted_ && s.stamp_ns <= last_accepted_stamp_ns_) why = OdomReject::kOrder;
     else if (clocks.stale) why = OdomReject::kStale;
   }
@@ -118,12 +119,16 @@ std::optional<OdomReject> InputGate::check_odometry(bool finite, const OdometryS
   have_accepted_ = true;
   have_candidate_ = false;
   last_accepted_stamp_ns_ = s.stamp_ns;
-  last_accepted_receive_ns_ = receive_edge_ns;
+  // The smallest lag yet: clock offset + the shortest one-way delay. A robot clock running fast
+  // lowers it sample by sample (drift), a reanchor (a clock step) sets it.
+  const TimeNs lag = receive_edge_ns - s.stamp_ns;
+  if (!have_min_lag_ || lag < min_lag_ns_ || reanchored) min_lag_ns_ = lag;
+  have_min_lag_ = true;
   return std::nullopt;
 }
 
 TimeNs InputGate::jump_ns(TimeNs stamp_robot_ns, TimeNs receive_edge_ns) const {
-  return (stamp_robot_ns - last_accepted_stamp_ns_) - (receive_edge_ns - last_accepted_receive_ns_);
+  return min_lag_ns_ - (receive_edge_ns - stamp_robot_ns);
 }
 
 bool InputGate::extends_candidate(TimeNs stamp_robot_ns, TimeNs receive_edge_ns) {
@@ -161,8 +166,8 @@ std::string InputGate::describe(OdomReject r, const OdometrySample& s, TimeNs re
                       ns_to_s(s.stamp_ns - receive_edge_ns), params_.max_odom_future_s);
       } else {
         std::snprintf(text, sizeof text,
-                      "stamp jumped %.3f s ahead of the edge clock's advance since the last accepted sample "
-                      "(max_odom_jump_s %.3f)",
+                      "stamped %.3f s ahead of the robot timeline seen so far (the smallest edge receive minus "
+                      "robot stamp of the accepted samples; max_odom_jump_s %.3f)",
                       ns_to_s(jump_ns(s.stamp_ns, receive_edge_ns)), params_.max_odom_jump_s);
       }
       return text;

@@ -7,9 +7,9 @@
 //                implausible (a plan solved from it is within the input limits: the relay could not
 //                tell it from a good one)
 //     future     stamped more than max_odom_future_s ahead of the edge clock (only with timing.clocks
-//                synchronized), or, with any clocks, a stamp jump: the robot's stamp advanced more than
-//                max_odom_jump_s beyond the edge time since the last accepted sample (each clock judged
-//                against itself). Accepted, one such sample would make every genuine sample after it
+//                synchronized), or, with any clocks, a stamp jump: its lag (edge receive - robot stamp) is
+//                more than max_odom_jump_s below the smallest lag of the accepted samples (clock offset
+//                plus the shortest delay: the offset cancels, whatever its size). Accepted, one such sample would make every genuine sample after it
 //                "out of order". A robot clock that really stepped forward is taken up again once its new
 //                timeline has run consistently for kReanchorS with no sample accepted (reanchors()).
 //     order      stamp not newer than the last accepted (duplicates, reordering, replays)
@@ -119,8 +119,10 @@ class InputGate {
   /// two clocks meet.
   ClockChecks cross_clock(TimeNs stamp_robot_ns, TimeNs receive_edge_ns) const;
   bool implausible(const OdometrySample& s) const;
-  /// [ns] How far the robot's stamp advanced beyond the edge's receive time since the last accepted
-  /// sample: the offset between the clocks cancels, only a change of one-way delay or a clock step remains.
+  /// [ns] How far the sample is ahead of the robot timeline seen so far: the smallest lag (edge
+  /// receive - robot stamp) of the accepted samples minus this one's. The clock offset cancels; a
+  /// delayed sample (a drained backlog) has a larger lag and is never ahead, a fresh one after it is
+  /// not ahead either (the comparison is with the smallest lag, not with the last sample's).
   TimeNs jump_ns(TimeNs stamp_robot_ns, TimeNs receive_edge_ns) const;
   /// A jumped sample extends the candidate timeline (or starts one); true once it has run kReanchorS.
   bool extends_candidate(TimeNs stamp_robot_ns, TimeNs receive_edge_ns);
@@ -135,7 +137,8 @@ class InputGate {
   std::uint64_t skipped_rate_ = 0;
   bool have_accepted_ = false;
   TimeNs last_accepted_stamp_ns_ = 0;
-  TimeNs last_accepted_receive_ns_ = 0;
+  bool have_min_lag_ = false;
+  TimeNs min_lag_ns_ = 0;              // the smallest edge receive - robot stamp of the accepted samples
   bool have_candidate_ = false;        // a jumped timeline since the last accepted sample
   TimeNs candidate_first_receive_ns_ = 0;
   TimeNs candidate_stamp_ns_ = 0;      // its newest sample
