@@ -108,6 +108,7 @@ struct RecorderNode::Impl {
   std::set<std::string> states_visited;
   static constexpr double kNoStatusWarnS = 5.0;
   bool warned_no_status = false;
+  bool warned_no_ref = false;
   std::vector<std::string> state_sequence;
   std::set<std::string> controllers;
   edgefly::msg::RelayStatus last_status;
@@ -356,6 +357,16 @@ struct RecorderNode::Impl {
                      "security on, both need identities from one PKI (scripts/make-pki) and the recorder's permissions",
                      ctx.topic("relay/status"), kNoStatusWarnS);
       warned_no_status = true;
+    }
+    // The MPC solves (so a reference is on the domain) but none reaches the recorder: tracking stays
+    // empty. Seen once in CI with DDS Security (Fast DDS 2.9.1): this reader and the reference
+    // generator's writer never matched in a 25 s flight while every other pair did.
+    if (ref.empty() && !warned_no_ref && !commands_seen.empty() && ctx.elapsed_s() > kNoStatusWarnS) {
+      ctx.log().warn("the MPC's commands arrive but no {} for {:.0f} s ({} writer(s) matched): tracking errors stay "
+                     "empty; with security on, the reference generator's and the recorder's identities must come "
+                     "from one PKI",
+                     ctx.topic("reference"), kNoStatusWarnS, ref_reader ? ref_reader->matched() : -1);
+      warned_no_ref = true;
     }
   }
 

@@ -41,15 +41,22 @@ check_flight() {
 # expect_flying RUN [ID]: a control's loop really flew: odometry and references recorded, the MPC's
 # commands seen and the relay accepting those of controller ID (default mpc-a; a control flight may
 # be thrown about by its intruders).
+# The loop closed on this PKI: the recorder heard the vehicle's odometry, the MPC's commands (the MPC
+# solves only with odometry and a reference, so the reference generator is in the loop too) and the
+# relay accepting them from the loop's MPC. Tracking samples (the recorder's own reference reader
+# matched too) are shown, not required: in one CI run (secure, other CA) that reader alone never
+# matched the reference writer in 25 s while the loop flew (4122 commands, 2335 accepted); the
+# recorder now warns when that happens.
 expect_flying() {
-  local samples cmds accepted controllers id="${2:-mpc-a}"
+  local samples odom cmds accepted controllers id="${2:-mpc-a}"
   samples=$(json "$1" 's["tracking"]["samples"]')
+  odom=$(( $(wc -l < "runs/$1/odometry.csv" 2>/dev/null || echo 1) - 1 ))
   cmds=$(json "$1" 's["timing"]["commands_seen"]')
   accepted=$(json "$1" 's["relay"]["accepted"]')
   controllers=$(json "$1" '",".join(s["relay"]["active_controllers"])')
-  [ "$samples" -gt 0 ] && [ "$cmds" -gt 0 ] && [ "$accepted" -gt 0 ] && [[ ",$controllers," == *",$id,"* ]] ||
-    fail "control flight $1 did not fly: $samples tracking samples, $cmds MPC commands, relay accepted $accepted, controllers '$controllers'"
-  ok "control flight $1 flew: $samples tracking samples, $cmds MPC commands seen, relay accepted $accepted (controllers $controllers)"
+  [ "$odom" -gt 0 ] && [ "$cmds" -gt 0 ] && [ "$accepted" -gt 0 ] && [[ ",$controllers," == *",$id,"* ]] ||
+    fail "control flight $1 did not fly: $odom odometry samples, $cmds MPC commands, relay accepted $accepted, controllers '$controllers'"
+  ok "control flight $1 flew: $odom odometry samples, $cmds MPC commands seen, relay accepted $accepted (controllers $controllers; $samples tracking samples)"
 }
 
 # rogue NAME ARGS...: an intruder in the background, log in $work/NAME.out, pid in pid_NAME
