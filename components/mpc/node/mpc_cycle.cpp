@@ -5,6 +5,7 @@
 #include "edgefly/common/convert.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 namespace edgefly::mpc {
 namespace {
@@ -84,8 +85,12 @@ std::string MpcCycle::describe_rejection() const {
 std::string MpcCycle::take_reanchor_notice() {
   if (gate_.reanchors() == reanchors_seen_) return {};
   reanchors_seen_ = gate_.reanchors();
-  return "odometry: the robot's stamps jumped and ran consistently for " + std::to_string(InputGate::kReanchorS) +
-         " s with no sample accepted; taken up as the robot clock's new timeline (a clock step, max_odom_jump_s)";
+  char text[200];
+  std::snprintf(text, sizeof text,
+                "odometry: the robot's stamps jumped and ran consistently for %.1f s with no sample accepted; "
+                "taken up as the robot clock's new timeline (a clock step, max_odom_jump_s)",
+                InputGate::kReanchorS);
+  return text;
 }
 
 bool MpcCycle::convert_reference(const trajectory_msgs::msg::MultiDOFJointTrajectory& m) {

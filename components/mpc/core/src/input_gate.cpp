@@ -24,9 +24,9 @@ void bind(params::Table& t, GateParams& p) {
         "odometry stamped further ahead of the edge clock is rejected (0 = off; only with timing.clocks synchronized)",
         0.0, 10.0);
   t.add("max_odom_jump_s", &p.max_odom_jump_s,
-        "odometry whose stamp advanced this much more than the edge clock since the last accepted sample is "
-        "rejected as future, with any timing.clocks (each clock is judged against itself, so a clock offset "
-        "cancels); a robot clock step is taken up after 1 s of a consistent new timeline (0 = off)",
+        "odometry whose lag (edge receive minus robot stamp) is this much below the smallest lag of the accepted "
+        "samples is rejected as future, with any timing.clocks (the clock offset cancels); a robot clock step is "
+        "taken up after 1 s of a consistent new timeline (0 = off)",
         0.0, 10.0);
   t.add("odom_max_position_m", &p.odom_max_position_m, "odometry with |x|, |y| or |z| above this is rejected (range)",
         1.0, 1e9);

@@ -7,11 +7,12 @@
 //                implausible (a plan solved from it is within the input limits: the relay could not
 //                tell it from a good one)
 //     future     stamped more than max_odom_future_s ahead of the edge clock (only with timing.clocks
-//                synchronized), or, with any clocks, a stamp jump: its lag (edge receive - robot stamp) is
-//                more than max_odom_jump_s below the smallest lag of the accepted samples (clock offset
-//                plus the shortest delay: the offset cancels, whatever its size). Accepted, one such sample would make every genuine sample after it
-//                "out of order". A robot clock that really stepped forward is taken up again once its new
-//                timeline has run consistently for kReanchorS with no sample accepted (reanchors()).
+//                synchronized), or, with any clocks, a stamp jump: its lag (edge receive - robot stamp)
+//                is more than max_odom_jump_s below the smallest lag of the accepted samples (clock
+//                offset plus the shortest delay: the offset cancels, whatever its size). Accepted, one
+//                such sample would make every genuine sample after it "out of order". A robot clock
+//                that really stepped forward is taken up once its new timeline has run consistently
+//                for kReanchorS with no sample accepted (reanchors()).
 //     order      stamp not newer than the last accepted (duplicates, reordering, replays)
 //     stale      older than max_odom_age_s on the edge clock; only with timing.clocks synchronized
 //   The rate limit: at most rate_hz solves, on the odometry stamps (solve_due: a token bucket).
@@ -45,7 +46,7 @@ struct GateParams {
   double rate_hz = 100.0;              // max solves per second (per vehicle), on odometry stamps
   double max_odom_age_s = 0.5;         // edge receive - odometry stamp beyond this: stale (0 = off)
   double max_odom_future_s = 0.5;      // odometry stamp - edge receive beyond this: future (0 = off)
-  double max_odom_jump_s = 0.5;        // robot stamp advance - edge receive advance beyond this: future (0 = off)
+  double max_odom_jump_s = 0.5;        // smallest accepted lag - this sample's lag beyond this: future (0 = off)
   double odom_max_position_m = 1e4;    // |x|, |y|, |z| beyond this: implausible
   double odom_max_speed_mps = 100.0;   // |v_W| beyond this: implausible
   std::string delay_source = "feedback";  // feedback (the relay's measured RTT), odom_age, fixed
