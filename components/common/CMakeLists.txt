@@ -64,7 +64,7 @@ target_include_directories(edgefly_security PUBLIC $<BUILD_INTERFACE:${CMAKE_CUR
 target_link_libraries(edgefly_security PUBLIC edgefly::params PRIVATE OpenSSL::Crypto tinyxml2::tinyxml2 edgefly_warnings)
 # edgefly-check-pki: the same checks over a whole folder, every role (scripts/check-pki runs it).
 add_executable(edgefly-check-pki tools/check_pki_main.cpp)
-target_link_libraries(edgefly-check-pki PRIVATE edgefly::security edgefly_warnings)
+target_link_libraries(edgefly-check-pki PRIVATE edgefly::security CLI11::CLI11 edgefly_warnings)
 set_target_properties(edgefly-check-pki PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 install(TARGETS edgefly-check-pki RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

@@ -6,6 +6,8 @@
 // with the permissions for DDS domain D (default 0). Exit 0 all good, 1 problems, 2 usage.
 #include "edgefly/common/security.hpp"
 
+#include <CLI/CLI.hpp>
+
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -13,62 +15,35 @@
 #include <string>
 #include <vector>
 
-namespace {
-
-constexpr const char* kUsage =
-    "usage: check-pki DIR [ROLE...] [--days N] [--domain D] (DIR/ca_cert.pem needed)\n"
-    "  Checks the DDS Security material in DIR (scripts/make-pki) with the checks every edgefly component\n"
-    "  runs at start: per ROLE (default: every DIR/ROLE_cert.pem) the certificate signed by DIR/ca_cert.pem\n"
-    "  and valid now and for N more days (default 7), the key matching it, governance and permissions\n"
-    "  signed by the CA, a grant naming the certificate's subject in RFC 2253 order (CN first) that allows\n"
-    "  domain D (default 0). Exit 0 all good, 1 problems, 2 usage.\n";
-
-int usage_error(const std::string& what) {
-  std::fprintf(stderr, "check-pki: %s\n%s", what.c_str(), kUsage);
-  return 2;
-}
-
-bool parse_int(const std::string& s, int lo, int hi, int& out) {
-  try {
-    std::size_t n = 0;
-    const long v = std::stol(s, &n);
-    if (n != s.size() || v < lo || v > hi) return false;
-    out = static_cast<int>(v);
-    return true;
-  } catch (const std::exception&) {
-    return false;
-  }
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   namespace sec = edgefly::security;
   int days = 7, domain = 0;
   std::string dir;
   std::vector<std::string> roles;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-h" || a == "--help") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    }
-    if (a == "--days" || a == "--domain") {
-      int& into = a == "--days" ? days : domain;
-      if (i + 1 >= argc || !parse_int(argv[i + 1], 0, a == "--days" ? 3650 : 232, into))
-        return usage_error(a + " takes a whole number (--days 0..3650, --domain 0..232), got '" +
-                           (i + 1 < argc ? std::string(argv[i + 1]) : std::string()) + "'");
-      ++i;
-    } else if (!a.empty() && a[0] == '-') {
-      return usage_error("unknown option '" + a + "'");
-    } else if (dir.empty()) {
-      dir = a;
-    } else {
-      roles.push_back(a);
-    }
+  CLI::App cli{"Checks the DDS Security material in DIR (scripts/make-pki) with the checks every edgefly component\n"
+               "runs at start: per ROLE the certificate signed by DIR/ca_cert.pem and valid now and for N more\n"
+               "days, the key matching it, governance and permissions signed by the CA, a grant naming the\n"
+               "certificate's subject in RFC 2253 order (CN first) that allows domain D.\n"
+               "Exit 0 all good, 1 problems, 2 usage.",
+               "check-pki"};
+  cli.add_option("DIR", dir, "folder made by scripts/make-pki (DIR/ca_cert.pem needed)")->required();
+  cli.add_option("ROLE", roles, "roles to check (default: every DIR/ROLE_cert.pem)");
+  cli.add_option("--days", days, "also check the material N days ahead (\"expires within N days\")")
+      ->check(CLI::Range(0, 3650))->capture_default_str();
+  cli.add_option("--domain", domain, "DDS domain the permissions must allow")->check(CLI::Range(0, 232))->capture_default_str();
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return cli.exit(e);
+  } catch (const CLI::ParseError& e) {
+    cli.exit(e);
+    return 2;
   }
   const std::string ca = (std::filesystem::path(dir) / "ca_cert.pem").string();
-  if (dir.empty() || !std::filesystem::is_regular_file(ca)) return usage_error("DIR/ca_cert.pem needed ('" + ca + "')");
+  if (!std::filesystem::is_regular_file(ca)) {
+    std::fprintf(stderr, "check-pki: DIR/ca_cert.pem needed ('%s'): is DIR a folder made by scripts/make-pki?\n", ca.c_str());
+    return 2;
+  }
   if (roles.empty()) roles = sec::roles_in(dir);
 
   std::size_t problems = 0;

@@ -28,7 +28,7 @@ cp "$tmp/bad/command_relay_key.pem" "$tmp/bad/mpc_key.pem"
 expect "mpc's key swapped for the relay's" 1 "mpc_key.pem does not match the identity certificate" -- "$check" "$tmp/bad" mpc --days 1
 expect "... and the other roles still pass" 0 "OK \(1 roles\)" -- "$check" "$tmp/bad" command_relay --days 1
 expect "unknown role" 1 "cannot read .*nobody_cert.pem" -- "$check" "$tmp/pki" nobody --days 1
-expect "no DIR" 2 "usage: check-pki DIR" -- "$check"
-expect "unknown option" 2 "unknown option '--bogus'" -- "$check" "$tmp/pki" --bogus
-expect "--days without a number" 2 "--days takes a whole number" -- "$check" "$tmp/pki" --days x
+expect "no DIR" 2 "DIR is required" -- "$check"
+expect "unknown option" 2 "argument was not expected: --bogus" -- "$check" "$tmp/pki" --bogus
+expect "--days without a number" 2 "--days: Value x " -- "$check" "$tmp/pki" --days x
 [ "$fails" = 0 ] && echo "check_pki: all cases as expected" || { echo "check_pki: $fails case(s) wrong"; exit 1; }
