@@ -105,7 +105,7 @@ std::optional<OdomReject> InputGate::check_odometry(bool finite, const OdometryS
     why = OdomReject::kRange;
   } else {
     const ClockChecks clocks = cross_clock(s.stamp_ns, receive_edge_ns);
-    const bool jumped = have_min_lag_ && params_.max_odom_jump_s > 0 &&
+    const bool jumped = have_accepted_ && params_.max_odom_jump_s > 0 &&
                         ns_to_s(jump_ns(s.stamp_ns, receive_edge_ns)) > params_.max_odom_jump_s;
     if (clocks.future) why = OdomReject::kFuture;
     else if (jumped && !(reanchored = extends_candidate(s.stamp_ns, receive_edge_ns))) why = OdomReject::kFuture;
@@ -116,14 +116,13 @@ std::optional<OdomReject> InputGate::check_odometry(bool finite, const OdometryS
     ++counter(*why);
     return why;
   }
-  have_accepted_ = true;
-  have_candidate_ = false;
-  last_accepted_stamp_ns_ = s.stamp_ns;
   // The smallest lag yet: clock offset + the shortest one-way delay. A robot clock running fast
   // lowers it sample by sample (drift), a reanchor (a clock step) sets it.
   const TimeNs lag = receive_edge_ns - s.stamp_ns;
-  if (!have_min_lag_ || lag < min_lag_ns_ || reanchored) min_lag_ns_ = lag;
-  have_min_lag_ = true;
+  if (!have_accepted_ || lag < min_lag_ns_ || reanchored) min_lag_ns_ = lag;
+  have_accepted_ = true;
+  have_candidate_ = false;
+  last_accepted_stamp_ns_ = s.stamp_ns;
   return std::nullopt;
 }
 

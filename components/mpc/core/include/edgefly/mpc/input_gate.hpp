@@ -138,8 +138,7 @@ class InputGate {
   std::uint64_t skipped_rate_ = 0;
   bool have_accepted_ = false;
   TimeNs last_accepted_stamp_ns_ = 0;
-  bool have_min_lag_ = false;
-  TimeNs min_lag_ns_ = 0;              // the smallest edge receive - robot stamp of the accepted samples
+  TimeNs min_lag_ns_ = 0;              // the smallest edge receive - robot stamp of the accepted samples (have_accepted_)
   bool have_candidate_ = false;        // a jumped timeline since the last accepted sample
   TimeNs candidate_first_receive_ns_ = 0;
   TimeNs candidate_stamp_ns_ = 0;      // its newest sample
