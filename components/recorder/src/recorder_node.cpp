@@ -352,22 +352,27 @@ struct RecorderNode::Impl {
                    ctx.elapsed_s(), dur > 0 ? fmt::format("{:.0f}", dur) : std::string("inf"), med_rtt, last_err,
                    have_status ? relay_state_name(last_status.state()) : "-", commands_seen.size(), odom_count.load());
     // The vehicle is heard but the relay is not: a run folder without the relay's side is no use.
-    if (!have_status && !warned_no_status && odom_count.load() > 0 && ctx.elapsed_s() > kNoStatusWarnS) {
-      ctx.log().warn("odometry arrives but no {} for {:.0f} s: is the relay running on this domain? With "
-                     "security on, both need identities from one PKI (scripts/make-pki) and the recorder's permissions",
-                     ctx.topic("relay/status"), kNoStatusWarnS);
-      warned_no_status = true;
-    }
+    warn_once(warned_no_status, !have_status && odom_count.load() > 0, [&] {
+      return fmt::format("odometry arrives but no {} for {:.0f} s: is the relay running on this domain? With "
+                         "security on, both need identities from one PKI (scripts/make-pki) and the recorder's permissions",
+                         ctx.topic("relay/status"), kNoStatusWarnS);
+    });
     // The MPC solves (so a reference is on the domain) but none reaches the recorder: tracking stays
-    // empty. Seen once in CI with DDS Security (Fast DDS 2.9.1): this reader and the reference
-    // generator's writer never matched in a 25 s flight while every other pair did.
-    if (ref.empty() && !warned_no_ref && !commands_seen.empty() && ctx.elapsed_s() > kNoStatusWarnS) {
-      ctx.log().warn("the MPC's commands arrive but no {} for {:.0f} s ({} writer(s) matched): tracking errors stay "
-                     "empty; with security on, the reference generator's and the recorder's identities must come "
-                     "from one PKI",
-                     ctx.topic("reference"), kNoStatusWarnS, ref_reader ? ref_reader->matched() : -1);
-      warned_no_ref = true;
-    }
+    // empty (what Fast DDS 2.9.1's secure discovery race did before the auth guard, docs/security.md).
+    warn_once(warned_no_ref, ref.empty() && !commands_seen.empty(), [&] {
+      return fmt::format("the MPC's commands arrive but no {} for {:.0f} s ({} writer(s) matched): tracking errors stay "
+                         "empty; with security on, the reference generator's and the recorder's identities must come "
+                         "from one PKI",
+                         ctx.topic("reference"), kNoStatusWarnS, ref_reader ? ref_reader->matched() : -1);
+    });
+  }
+
+  // Logs message() once, when `missing` still holds kNoStatusWarnS into the run.
+  template <class Message>
+  void warn_once(bool& warned, bool missing, Message message) {
+    if (warned || !missing || ctx.elapsed_s() <= kNoStatusWarnS) return;
+    ctx.log().warn("{}", message());
+    warned = true;
   }
 
   nlohmann::json summary() {
