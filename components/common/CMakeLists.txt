@@ -76,10 +76,15 @@ target_include_directories(edgefly_convert PUBLIC $<BUILD_INTERFACE:${CMAKE_CURR
 target_link_libraries(edgefly_convert PUBLIC edgefly::types edgefly::msgs PRIVATE edgefly_warnings)
 
 # edgefly_common: DDS plumbing, clocks, metrics/HTTP, the app frame and message conversion.
-add_library(edgefly_common STATIC src/dds.cpp src/clock.cpp src/metrics.cpp src/app.cpp src/vehicle_topics.cpp)
+add_library(edgefly_common STATIC src/dds.cpp src/fastdds_auth_guard.cpp src/clock.cpp src/metrics.cpp src/app.cpp src/vehicle_topics.cpp)
 add_library(edgefly::common ALIAS edgefly_common)
 target_include_directories(edgefly_common PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_compile_definitions(edgefly_common PRIVATE EDGEFLY_VERSION="${PROJECT_VERSION}")
 target_link_libraries(edgefly_common
   PUBLIC edgefly::types edgefly::convert edgefly::params edgefly::host_id edgefly::ros2 edgefly::msgs fastrtps fastcdr CLI11::CLI11 spdlog::spdlog Threads::Threads
-  PRIVATE PkgConfig::httplib edgefly::security edgefly_warnings)
+  PRIVATE PkgConfig::httplib edgefly::security ${CMAKE_DL_LIBS} edgefly_warnings)
+# The Fast DDS 2.9.1 security race guard (include/edgefly/common/fastdds_auth_guard.hpp): every
+# executable exports the guard's two definitions, so libfastrtps's calls reach them.
+target_link_options(edgefly_common INTERFACE
+  "LINKER:--export-dynamic-symbol=_ZN8eprosima8fastrtps4rtps8security15SecurityManager23match_builtin_endpointsERKNS1_20ParticipantProxyDataE"
+  "LINKER:--export-dynamic-symbol=_ZN8eprosima8fastrtps4rtps8security15SecurityManager36match_builtin_key_exchange_endpointsERKNS1_20ParticipantProxyDataE")

@@ -1,5 +1,6 @@
 // Participant factory and QoS mapping (see dds.hpp).
 #include "edgefly/common/dds.hpp"
+#include "edgefly/common/fastdds_auth_guard.hpp"
 
 #include "edgefly/common/security.hpp"
 
@@ -199,7 +200,8 @@ Participant::Participant(const ParticipantOptions& options, const std::string& n
   const bool simple = dc.discoveryProtocol == eprosima::fastrtps::rtps::DiscoveryProtocol_t::SIMPLE;
   std::string sec = "off";
   for (const auto& p : qos.properties().properties())
-    if (p.name() == "dds.sec.auth.builtin.PKI-DH.identity_certificate") sec = "on (" + p.value() + ")";
+    if (p.name() == "dds.sec.auth.builtin.PKI-DH.identity_certificate")
+      sec = "on (" + p.value() + "; Fast DDS auth race guard " + fastdds_auth_guard::describe() + ")";
   std::string ifs, transports = qos.transport().use_builtin_transports ? "SHM+UDPv4 (builtin)" : "";
   for (const auto& a : interfaces) ifs += (ifs.empty() ? "" : ",") + a;
   for (const auto& d : qos.transport().user_transports) {

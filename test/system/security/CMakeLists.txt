@@ -20,3 +20,13 @@ endforeach()
 # judges over more and longer pairs (docs/security.md).
 set_tests_properties(system.security.overhead PROPERTIES
   ENVIRONMENT "EDGEFLY_BIN=${PROJECT_BINARY_DIR}/bin;SEC_PAIRS=3;SEC_DURATION=15;SEC_RATIO_MAX=3.0")
+
+# Secure discovery under load (discovery_stress_main.cpp): N secure participants authenticating with
+# each other at once, R rounds; every reader must match every writer (the Fast DDS 2.9.1 race the
+# auth guard serializes left one participant pair unmatched for good). Not timed: a round has 15 s.
+add_executable(edgefly-sec-discovery-stress ${CMAKE_CURRENT_LIST_DIR}/discovery_stress_main.cpp)
+target_link_libraries(edgefly-sec-discovery-stress PRIVATE edgefly::common edgefly_warnings)
+set_target_properties(edgefly-sec-discovery-stress PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+add_test(NAME system.security.discovery_stress COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/discovery_stress.sh)
+set_tests_properties(system.security.discovery_stress PROPERTIES LABELS "system;security" TIMEOUT 400 RUN_SERIAL TRUE
+  ENVIRONMENT "EDGEFLY_BIN=${PROJECT_BINARY_DIR}/bin")

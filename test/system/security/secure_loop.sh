@@ -30,23 +30,18 @@ mode="${1:?usage: secure_loop.sh circle|intruders|capture|overhead}"
 duration="${SEC_DURATION:-25}"
 ctl_duration="${SEC_CONTROL_DURATION:-15}"  # the capture controls' flights
 # The intruders' controls fly as long as the secure flight they vouch for ($duration: the intruders
-# get the same window to match and hear in the control as in the negative case). With 15 s (the
-# intruders 9 s) a clean-clone CI run once saw other_ca's odometry reader unmatched after 9 s in the
-# other CA's secure loop although its command writer had matched both readers: cause not found.
+# get the same window to match and hear in the control as in the negative case).
 run="sec-$mode-$$"
 
 check_flight() {
   python3 test/tools/check_run.py "runs/$1" --rms-max 0.10 --final-state NOMINAL || fail "flight $1 out of bounds"
 }
-# expect_flying RUN [ID]: a control's loop really flew: odometry and references recorded, the MPC's
-# commands seen and the relay accepting those of controller ID (default mpc-a; a control flight may
-# be thrown about by its intruders).
-# The loop closed on this PKI: the recorder heard the vehicle's odometry, the MPC's commands (the MPC
-# solves only with odometry and a reference, so the reference generator is in the loop too) and the
-# relay accepting them from the loop's MPC. Tracking samples (the recorder's own reference reader
-# matched too) are shown, not required: in one CI run (secure, other CA) that reader alone never
-# matched the reference writer in 25 s while the loop flew (4122 commands, 2335 accepted); the
-# recorder now warns when that happens.
+# expect_flying RUN [ID]: a control's loop really flew on this PKI: the recorder heard the vehicle's
+# odometry and the reference (tracking samples), the MPC's commands, and the relay accepted those of
+# controller ID (default mpc-a; a control flight may be thrown about by its intruders). Three CI runs
+# saw one pair of participants never match in a secure loop (the other CA's rogue and the vehicle,
+# the recorder and the reference generator, the relay and the MPC): Fast DDS 2.9.1's race that the
+# auth guard now closes (docs/security.md, "Secure discovery"; system.security.discovery_stress).
 expect_flying() {
   local samples odom cmds accepted controllers id="${2:-mpc-a}"
   samples=$(json "$1" 's["tracking"]["samples"]')
@@ -54,9 +49,9 @@ expect_flying() {
   cmds=$(json "$1" 's["timing"]["commands_seen"]')
   accepted=$(json "$1" 's["relay"]["accepted"]')
   controllers=$(json "$1" '",".join(s["relay"]["active_controllers"])')
-  [ "$odom" -gt 0 ] && [ "$cmds" -gt 0 ] && [ "$accepted" -gt 0 ] && [[ ",$controllers," == *",$id,"* ]] ||
-    fail "control flight $1 did not fly: $odom odometry samples, $cmds MPC commands, relay accepted $accepted, controllers '$controllers'"
-  ok "control flight $1 flew: $odom odometry samples, $cmds MPC commands seen, relay accepted $accepted (controllers $controllers; $samples tracking samples)"
+  [ "$odom" -gt 0 ] && [ "$samples" -gt 0 ] && [ "$cmds" -gt 0 ] && [ "$accepted" -gt 0 ] && [[ ",$controllers," == *",$id,"* ]] ||
+    fail "control flight $1 did not fly: $odom odometry samples, $samples tracking samples, $cmds MPC commands, relay accepted $accepted, controllers '$controllers'"
+  ok "control flight $1 flew: $odom odometry samples, $samples tracking samples, $cmds MPC commands seen, relay accepted $accepted (controllers $controllers)"
 }
 
 # rogue NAME ARGS...: an intruder in the background, log in $work/NAME.out, pid in pid_NAME

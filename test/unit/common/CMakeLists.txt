@@ -55,3 +55,9 @@ gtest_discover_tests(common_stats_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  
 add_test(NAME unit.common.check_pki COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_pki.sh ${PROJECT_SOURCE_DIR}
   ${PROJECT_BINARY_DIR}/bin)
 set_tests_properties(unit.common.check_pki PROPERTIES LABELS "unit;security" TIMEOUT 300)
+
+# The Fast DDS 2.9.1 auth race guard is what libfastrtps resolves in an executable linked like the
+# components (no participant is created).
+add_executable(common_fastdds_auth_guard_test test_fastdds_auth_guard.cpp)
+target_link_libraries(common_fastdds_auth_guard_test PRIVATE edgefly::common GTest::gtest_main edgefly_warnings)
+gtest_discover_tests(common_fastdds_auth_guard_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" LABELS unit)

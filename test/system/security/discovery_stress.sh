@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Secure discovery under load: edgefly-sec-discovery-stress starts STRESS_PARTICIPANTS (default 8)
+# secure participants at once, STRESS_ROUNDS (default 10) times, and every reader must match every
+# writer within 15 s. Fast DDS 2.9.1 without edgefly's auth guard left a pair of participants
+# unmatched for good in about two rounds of five here (EDGEFLY_FASTDDS_AUTH_GUARD=off; docs/security.md,
+# "Secure discovery"); with it, none. The positive control is in the summary: guard=on and
+# guard_calls > 0 (Fast DDS's own calls went through the guard), and every round complete.
+# Exit 0 pass, 1 FAIL.
+source "$(dirname "$0")/lib.sh"
+rounds="${STRESS_ROUNDS:-10}"
+pki=$(make_pki)
+out="$work/stress.out"
+rc=0
+timeout 600 edgefly-sec-discovery-stress --pki "$pki" --participants "${STRESS_PARTICIPANTS:-8}" --rounds "$rounds" \
+  --domain-id 70 > "$out" 2>&1 || rc=$?
+cat "$out"
+summary=$(grep -o 'stress summary: .*' "$out") || fail "no summary line (exit $rc)"
+value() { tr ' ' '\n' <<< "$summary" | sed -n "s/^$1=//p"; }
+[ "$(value guard)" = on ] && [ "$(value guard_calls)" -gt 0 ] ||
+  fail "the auth guard is not on Fast DDS's call path: $summary"
+ok "auth guard on Fast DDS's call path: $(value guard_calls) calls"
+[ "$rc" = 0 ] && [ "$(value complete)" = "$rounds" ] ||
+  fail "secure discovery left reader/writer pairs unmatched: $summary"
+ok "every round complete: $summary"
