@@ -181,7 +181,9 @@ services:
   mpc-fleet:
     <<: *edgefly
     profiles: [fleet]
-    command: [edgefly-mpc-fleet, --config, /opt/edgefly/share/edgefly/fleet/mpc_fleet.yaml, --vehicles, "${EDGEFLY_VEHICLES:?}",
+    # The shipped vehicle's MPC config (its identified model) first, the fleet's on top.
+    command: [edgefly-mpc-fleet, --config, /opt/edgefly/share/edgefly/bringup/uav1/mpc.yaml,
+              --config, /opt/edgefly/share/edgefly/fleet/mpc_fleet.yaml, --vehicles, "${EDGEFLY_VEHICLES:?}",
               --domain-id, "${EDGEFLY_DOMAIN_ID:?}", --metrics-port, "${EDGEFLY_FLEET_MPC_PORT:?}", --set, metrics.bind=127.0.0.1,
               --set, "dds.discovery=${EDGEFLY_DISCOVERY:?}", --set, "workers=${EDGEFLY_FLEET_WORKERS:?}"]
     restart: unless-stopped

@@ -91,7 +91,8 @@ def run_one(a, n, run_dir):
         procs.append(ds)
         if not wait_log(logs["discovery"].name, "Server is running", 15):
             raise RuntimeError(f"discovery server on port {a.ds_port} did not start (see {run_dir}/discovery.log)")
-        mpc_cmd = [os.path.join(a.bin, "edgefly-mpc-fleet"), "--config", a.mpc_config, "--vehicles", str(n),
+        base = ["--config", a.mpc_base_config] if a.mpc_base_config else []
+        mpc_cmd = [os.path.join(a.bin, "edgefly-mpc-fleet")] + base + ["--config", a.mpc_config, "--vehicles", str(n),
                    "--set", f"workers={a.workers}", "--set", f'sched.worker_cpus="{a.worker_cpus}"',
                    "--set", f"sched.policy={a.policy}", "--set", f"sched.priority={a.priority}",
                    "--set", f"sched.scope={a.scope}",
@@ -236,6 +237,8 @@ def main():
     ap.add_argument("--rate-hz", type=float, default=100.0)
     ap.add_argument("--max-miss", type=float, default=0.001, help="deadline-miss fraction a vehicle may have")
     ap.add_argument("--rms-max", type=float, default=0.10, help="[m] RMS error after the ramp a vehicle may have")
+    ap.add_argument("--mpc-base-config", default=os.path.join(ROOT, "bringup", "uav1", "mpc.yaml"),
+                    help="loaded before --mpc-config: the shipped vehicle's MPC config and identified model ('' = the generic model)")
     ap.add_argument("--mpc-config", default=os.path.join(ROOT, "components", "fleet", "config", "mpc_fleet.yaml"))
     ap.add_argument("--sim-config", default=os.path.join(ROOT, "components", "fleet", "config", "fleet_sim.yaml"))
     ap.add_argument("--mpc-set", action="append", default=[], help="extra KEY=VALUE for edgefly-mpc-fleet")

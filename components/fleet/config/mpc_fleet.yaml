@@ -1,5 +1,7 @@
 # The edge side of a fleet: N vehicles' NMPCs (the paper's N = 100 horizon at 100 Hz) in one process.
 # All keys: edgefly-mpc-fleet --print-keys. The controller keys are edgefly-mpc's (bringup/uav1/mpc.yaml).
+# Loaded on top of bringup/uav1/mpc.yaml (scripts/fleet-launch, fleet_bench.py, compose): the model of
+# the shipped vehicle (its identified values, docs/identify.md) comes from there, not from here.
 fleet:
   vehicles: 4                       # --vehicles N; namespaces <prefix>1 .. <prefix>N
   first_vehicle: 1                  # a shard of a larger fleet starts elsewhere (e.g. 9)

@@ -7,8 +7,9 @@
 // another's data. The pair of participants then never exchanges its endpoints' crypto tokens, and
 // every reader/writer pair between the two stays unmatched for the life of the processes, while all
 // other pairs work (upstream fix: eProsima/Fast-DDS#3362, "Replaced SecurityManager temporary
-// ProxyDatas with ProxyPools", released after 2.9.1). edgefly saw it as a relay that never heard
-// its MPC, a recorder that never heard the reference, in about one secure flight in forty.
+// ProxyDatas with ProxyPools", released after 2.9.1). Clean-clone CI runs saw it three times: a
+// relay that never heard its MPC, a recorder that never heard the reference generator, a rogue of
+// the security tests that never heard the vehicle.
 //
 // The guard puts one mutex around each of the two functions. Both are exported by libfastrtps and
 // called through its PLT, so a definition in the executable (which the dynamic linker searches
@@ -26,8 +27,8 @@ namespace edgefly::fastdds_auth_guard {
 /// True when the running process resolves Fast DDS's two functions to the guard's and the guard is
 /// not switched off.
 bool active();
-/// One line for a start-up log: "on (Fast DDS 2.9.1 ...)", "off (EDGEFLY_FASTDDS_AUTH_GUARD=off)" or
-/// "not in use (...)" with the reason.
+/// One line for a start-up log: "on (...)", "off (EDGEFLY_FASTDDS_AUTH_GUARD=off)" or "not in use (...)"
+/// with the reason.
 std::string describe();
 /// How many times Fast DDS called the two functions through the guard (locked or, when off, not):
 /// > 0 once a secure participant has discovered a remote one, the proof that the guard is on the
