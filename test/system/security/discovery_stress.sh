@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Secure discovery under load: edgefly-sec-discovery-stress starts STRESS_PARTICIPANTS (default 8)
 # secure participants at once, STRESS_ROUNDS (default 10) times, and every reader must match every
-# writer within 15 s. Fast DDS 2.9.1 without edgefly's auth guard left a pair of participants
-# unmatched for good in about two rounds of five here (EDGEFLY_FASTDDS_AUTH_GUARD=off; docs/security.md,
-# "Secure discovery"); with it, none. The positive control is in the summary: guard=on and
+# writer within 15 s. Fast DDS 2.9.1 without edgefly's auth guard left one to three pairs of
+# participants unmatched for good in 20 of 30 rounds here (EDGEFLY_FASTDDS_AUTH_GUARD=off;
+# docs/security.md, "Secure discovery"); with it, in none of 30. The positive control is in the summary: guard=on and
 # guard_calls > 0 (Fast DDS's own calls went through the guard), and every round complete.
 # Exit 0 pass, 1 FAIL.
 source "$(dirname "$0")/lib.sh"
@@ -11,7 +11,7 @@ rounds="${STRESS_ROUNDS:-10}"
 pki=$(make_pki)
 out="$work/stress.out"
 rc=0
-timeout 600 edgefly-sec-discovery-stress --pki "$pki" --participants "${STRESS_PARTICIPANTS:-8}" --rounds "$rounds" \
+timeout 300 edgefly-sec-discovery-stress --pki "$pki" --participants "${STRESS_PARTICIPANTS:-8}" --rounds "$rounds" \
   --domain-id 70 > "$out" 2>&1 || rc=$?
 cat "$out"
 summary=$(grep -o 'stress summary: .*' "$out") || fail "no summary line (exit $rc)"
