@@ -15,7 +15,7 @@ timeout 300 edgefly-sec-discovery-stress --pki "$pki" --participants "${STRESS_P
   --domain-id 70 > "$out" 2>&1 || rc=$?
 cat "$out"
 summary=$(grep -o 'stress summary: .*' "$out") || fail "no summary line (exit $rc)"
-value() { tr ' ' '\n' <<< "$summary" | sed -n "s/^$1=//p"; }
+value() { summary_field "$summary" "$1"; }
 [ "$(value guard)" = on ] && [ "$(value guard_calls)" -gt 0 ] ||
   fail "the auth guard is not on Fast DDS's call path: $summary"
 ok "auth guard on Fast DDS's call path: $(value guard_calls) calls"

@@ -60,6 +60,9 @@ occurrences() {
   cat "$@" | { grep -a -o -F -- "$n" || true; } | wc -l
 }
 
+# summary_field LINE KEY: the value of KEY in a tool's "... summary: k=v k=v" line (empty if absent)
+summary_field() { tr ' ' '\n' <<< "$1" | sed -n "s/^$2=//p"; }
+
 # json RUN EXPR: a value of runs/RUN/summary.json, e.g. json r1 's["timing"]["rtt_ms"]["median"]'
 json() { python3 -c "import json,sys; s=json.load(open('runs/$1/summary.json')); print($2)"; }
 

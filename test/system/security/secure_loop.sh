@@ -68,7 +68,7 @@ rogue_wait() {
 }
 summary_of() { grep -o 'rogue summary: .*' "$work/$1.out" || echo "no summary"; }
 # field NAME KEY: a value of NAME's summary line (e.g. field unauth_mpc odometry_received)
-field() { summary_of "$1" | tr ' ' '\n' | sed -n "s/^$2=//p"; }
+field() { summary_field "$(summary_of "$1")" "$2"; }
 show() { cat "$work/$1.out" >&2; }
 
 # expect_heard NAME ID: the control. The intruder created its writer, its writer matched at least
