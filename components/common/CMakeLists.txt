@@ -16,7 +16,8 @@ set_target_properties(edgefly_params PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_library(edgefly_stats STATIC src/stats.cpp)
 add_library(edgefly::stats ALIAS edgefly_stats)
 target_include_directories(edgefly_stats PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(edgefly_stats PRIVATE edgefly_warnings)
+# nlohmann (header-only): stats_json.hpp, the JSON shape of a Stats in every run file.
+target_link_libraries(edgefly_stats PUBLIC nlohmann_json::nlohmann_json PRIVATE edgefly_warnings)
 set_target_properties(edgefly_stats PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # edgefly_host_id: which kernel (hence which clock) a stamp came from; used by cores and nodes.

@@ -21,6 +21,8 @@ foreach(mode IN ITEMS circle failsafe robot)
     LABELS integration TIMEOUT 200 ENVIRONMENT "EDGEFLY_BIN=${PROJECT_BINARY_DIR}/bin")
 endforeach()
 add_subdirectory(identify)
+# edgefly-launch run on small sh launch files (no DDS).
+add_subdirectory(launch)
 
 # The tolerance sweep's ablation modes are what they say (edge uncompensated, edge compensated, onboard).
 add_test(NAME integration.ablation COMMAND bash ${PROJECT_SOURCE_DIR}/test/integration/ablation.sh)

@@ -1,5 +1,5 @@
 # edgefly-identify: the core library (CSV loading, alignment, the Ceres fit, MPC config I/O; no DDS)
-# and the command-line tool.
+# and the command-line tool (node/main.cpp: offline, so no DDS shell).
 add_library(edgefly_identify_core STATIC
   core/src/recording.cpp
   core/src/alignment.cpp
@@ -14,7 +14,7 @@ target_link_libraries(edgefly_identify_core
 # Thousands of autodiff windows per iteration: unoptimised it is 10x slower, even in Debug.
 target_compile_options(edgefly_identify_core PRIVATE $<$<CONFIG:Debug>:-O2>)
 
-add_executable(edgefly-identify src/main.cpp)
+add_executable(edgefly-identify node/main.cpp)
 target_link_libraries(edgefly-identify PRIVATE edgefly::identify_core CLI11::CLI11 edgefly_warnings)
 set_target_properties(edgefly-identify PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 install(TARGETS edgefly-identify RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -47,7 +47,7 @@ target_compile_definitions(common_convert_test PRIVATE EDGEFLY_IDL_DIR="${PROJEC
 gtest_discover_tests(common_convert_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" LABELS unit)
 
 # Summary statistics and the one percentile (NaN over no sample, NaN/Inf skipped and counted).
-add_executable(common_stats_test test_stats.cpp)
+add_executable(common_stats_test test_stats.cpp test_stats_json.cpp)
 target_link_libraries(common_stats_test PRIVATE edgefly::stats GTest::gtest_main edgefly_warnings)
 gtest_discover_tests(common_stats_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" LABELS unit)
 

@@ -8,3 +8,9 @@ if(TARGET edgefly::fleet_vehicle_sim AND TARGET edgefly::mpc_cycle)
     LINK nlohmann_json::nlohmann_json edgefly::urdfdom PkgConfig::tinyxml yaml-cpp)
   target_compile_definitions(edgefly_fleet_cycle_tests PRIVATE EDGEFLY_URDF="${PROJECT_SOURCE_DIR}/bringup/urdf/firefly.urdf")
 endif()
+
+# The fleet core: layout and phase rotation, deadline classification, the EDF queue (ordering,
+# wake-up, close), CPU lists and placement (no DDS).
+add_executable(edgefly_fleet_unit_tests fleet_core_test.cpp)
+target_link_libraries(edgefly_fleet_unit_tests PRIVATE edgefly::fleet_core GTest::gtest_main edgefly_warnings)
+gtest_discover_tests(edgefly_fleet_unit_tests PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" LABELS unit DISCOVERY_TIMEOUT 30)

@@ -1,8 +1,4 @@
-# Unit tests of edgefly_launch_core (no processes). Added from components/launch/CMakeLists.txt;
-# the guard keeps a second add_subdirectory (if test/unit lists `launch` later) harmless.
-if(TARGET edgefly_launch_unit_tests)
-  return()
-endif()
+# Unit tests of edgefly_launch_core (no processes).
 add_executable(edgefly_launch_unit_tests
   expand_test.cpp
   launch_file_test.cpp

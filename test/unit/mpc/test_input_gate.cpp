@@ -319,7 +319,7 @@ TEST(MpcInputGateDelay, FollowsDelaySource) {
   EXPECT_THROW(InputGate{p}, std::invalid_argument);
 }
 
-// Moved with RttFilter from the fleet core (components/fleet/test/fleet_core_test.cpp).
+// Moved with RttFilter from the fleet core's tests.
 TEST(MpcRttFilter, WaitsForMinSamplesThenTakesTheMedian) {
   RttFilter f(5, 3);
   f.add(0.100);  // cold-start outlier

@@ -1,5 +1,5 @@
-// edgefly-mpc-fleet: the MPCs of N vehicles in one edge process (see mpc_fleet.hpp).
-#include "mpc_fleet.hpp"
+// edgefly-mpc-fleet: the MPCs of N vehicles in one edge process (see mpc_fleet_node.hpp).
+#include "mpc_fleet_node.hpp"
 #include "vehicles_flag.hpp"
 
 #include <CLI/CLI.hpp>
@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
         cli.add_option("--vehicles", config.fleet.vehicles, "vehicles to serve (config: fleet.vehicles)");
       },
       [&](edgefly::app::Context& ctx) {
-        edgefly::fleet::MpcFleet fleet(ctx, config);
+        edgefly::fleet::MpcFleetNode fleet(ctx, config);
         fleet.run();
       });
 }

@@ -6,7 +6,7 @@
 #include "edgefly/recorder/cpu.hpp"
 #include "edgefly/common/stats.hpp"
 #include "edgefly/recorder/summary.hpp"
-#include "edgefly/recorder/summary_json.hpp"
+#include "edgefly/common/stats_json.hpp"
 
 #include <edgefly/msg/LoopTimingPubSubTypes.h>
 #include <edgefly/msg/MpcCommandPubSubTypes.h>
@@ -394,9 +394,9 @@ struct RecorderNode::Impl {
                      {"odometry_topic", config.odometry_topic}};
     const GapStats gap = max_gap(timing_arrivals);
     const ChainStats chain = chain_fraction(commands_seen, timed_commands);
-    j["timing"] = {{"rtt_ms", stats_json(stats::summarize(rtt))}, {"t_ttre_ms", stats_json(stats::summarize(ttre))},
-                   {"t_exec_ms", stats_json(stats::summarize(exec))}, {"t_tter_ms", stats_json(stats::summarize(tter))},
-                   {"solve_ms", stats_json(stats::summarize(solve))},
+    j["timing"] = {{"rtt_ms", stats::summary_json(rtt)}, {"t_ttre_ms", stats::summary_json(ttre)},
+                   {"t_exec_ms", stats::summary_json(exec)}, {"t_tter_ms", stats::summary_json(tter)},
+                   {"solve_ms", stats::summary_json(solve)},
                    {"commands_seen", chain.commands}, {"commands_timed", chain.complete},
                    {"complete_chain_fraction", chain.fraction}};
     // How T_ttre / T_tter were split (the relay's timing.clocks, or one host): exact, or an NTP-style

@@ -1,5 +1,5 @@
-// The multi-vehicle edge MPC (see mpc_fleet.hpp).
-#include "mpc_fleet.hpp"
+// The multi-vehicle edge MPC (see mpc_fleet_node.hpp).
+#include "mpc_fleet_node.hpp"
 
 #include "edgefly/common/clock.hpp"
 #include "edgefly/common/message_io.hpp"
@@ -7,7 +7,7 @@
 #include "edgefly/fleet/series.hpp"
 #include "edgefly/mpc/mpc_cycle.hpp"
 #include "edgefly/common/stats.hpp"
-#include "edgefly/recorder/summary_json.hpp"
+#include "edgefly/common/stats_json.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -34,7 +34,6 @@ void MpcFleetConfig::bind(params::Table& t) {
 }
 
 namespace {
-nlohmann::json stats_json(const Series& s) { return recorder::stats_json(stats::summarize(s.v)); }
 
 // Solves per MpcCommand.status, by name.
 nlohmann::json status_json(const std::array<std::uint64_t, 3>& counts) {
@@ -44,7 +43,7 @@ nlohmann::json status_json(const std::array<std::uint64_t, 3>& counts) {
 }
 }  // namespace
 
-struct MpcFleet::Impl {
+struct MpcFleetNode::Impl {
   struct Slot {
     VehicleSlot where;
     int id = 0;
@@ -265,9 +264,9 @@ struct MpcFleet::Impl {
                                                            {"future", gate.rejected().future},
                                                            {"order", gate.rejected().order},
                                                            {"stale", gate.rejected().stale}}},
-                              {"solve_us", stats_json(s.solve_us)},
-                              {"exec_ms", stats_json(s.exec_ms)},
-                              {"queue_ms", stats_json(s.queue_ms)}};
+                              {"solve_us", stats::summary_json(s.solve_us.v)},
+                              {"exec_ms", stats::summary_json(s.exec_ms.v)},
+                              {"queue_ms", stats::summary_json(s.queue_ms.v)}};
       const auto ex = stats::summarize(s.exec_ms.v);
       ctx.log().info("{}: {} solves ({} safe plans), T_exec median {:.2f} ms p99 {:.2f} ms", s.where.ns,
                      s.cycle.solves(), s.cycle.safe_plans(), ex.median, ex.p99);
@@ -283,8 +282,8 @@ struct MpcFleet::Impl {
   }
 };
 
-MpcFleet::MpcFleet(app::Context& ctx, const MpcFleetConfig& config) : impl_(std::make_unique<Impl>(ctx, config)) {}
-MpcFleet::~MpcFleet() = default;
-void MpcFleet::run() { impl_->run(); }
+MpcFleetNode::MpcFleetNode(app::Context& ctx, const MpcFleetConfig& config) : impl_(std::make_unique<Impl>(ctx, config)) {}
+MpcFleetNode::~MpcFleetNode() = default;
+void MpcFleetNode::run() { impl_->run(); }
 
 }  // namespace edgefly::fleet

@@ -21,12 +21,19 @@
 
 namespace edgefly::fleet {
 
+/// The state publisher's defaults, with the URDF path as seen from components/fleet/config/.
+inline vehicle::VehicleConfig fleet_vehicle_config() {
+  vehicle::VehicleConfig c;
+  c.urdf = "../../../bringup/urdf/firefly.urdf";
+  return c;
+}
+
 struct FleetSimConfig {
   LayoutParams fleet;
   SchedParams sched;
   // vehicle (edgefly-state-publisher's keys: urdf, odometry_rate_hz, urdf.*, sim.*); the odometry
   // rate is also the relay's rate and the pacing of the simulation
-  vehicle::VehicleConfig vehicle{"../../../bringup/urdf/firefly.urdf"};  // urdf relative to the config file
+  vehicle::VehicleConfig vehicle = fleet_vehicle_config();  // urdf relative to the config file
   // relay (edgefly-command-relay's core keys)
   relay::Params relay;
   double status_rate_hz = 10.0;
@@ -45,10 +52,10 @@ struct FleetSimConfig {
   void bind(params::Table& t);
 };
 
-class FleetSim {
+class FleetSimNode {
  public:
-  FleetSim(app::Context& ctx, const FleetSimConfig& config);
-  ~FleetSim();
+  FleetSimNode(app::Context& ctx, const FleetSimConfig& config);
+  ~FleetSimNode();
   void run();  // until shutdown; then writes the run folder
 
  private:

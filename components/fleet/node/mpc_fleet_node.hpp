@@ -31,10 +31,10 @@ struct MpcFleetConfig {
   void bind(params::Table& t);
 };
 
-class MpcFleet {
+class MpcFleetNode {
  public:
-  MpcFleet(app::Context& ctx, const MpcFleetConfig& config);
-  ~MpcFleet();
+  MpcFleetNode(app::Context& ctx, const MpcFleetConfig& config);
+  ~MpcFleetNode();
   void run();  // until shutdown; then writes output_json
 
  private:

@@ -1,10 +1,10 @@
-// The multi-vehicle robot side (see fleet_sim.hpp).
-#include "fleet_sim.hpp"
+// The multi-vehicle robot side (see fleet_sim_node.hpp).
+#include "fleet_sim_node.hpp"
 
 #include "edgefly/common/clock.hpp"
 #include "edgefly/common/message_io.hpp"
 #include "edgefly/common/stats.hpp"
-#include "edgefly/recorder/summary_json.hpp"
+#include "edgefly/common/stats_json.hpp"
 #include "vehicle_sim.hpp"
 
 #include <nlohmann/json.hpp>
@@ -50,11 +50,10 @@ void FleetSimConfig::bind(params::Table& t) {
 
 namespace {
 
-nlohmann::json stats_json(const std::vector<double>& v) { return recorder::stats_json(stats::summarize(v)); }
 
 }  // namespace
 
-struct FleetSim::Impl {
+struct FleetSimNode::Impl {
   /// One vehicle: its simulation (no DDS) and its endpoints.
   struct Sim {
     VehicleSim v;
@@ -281,9 +280,9 @@ struct FleetSim::Impl {
     j["duration_s"] = ctx.elapsed_s();
     j["layout"] = {{"index", s.where().index}, {"altitude_m", s.trajectory_params().altitude_m},
                    {"phase_rad", s.where().phase_rad}, {"type", s.trajectory_params().type}};
-    j["timing"] = {{"rtt_ms", stats_json(s.rtt.v)}, {"t_ttre_ms", stats_json(s.ttre.v)},
-                   {"t_exec_ms", stats_json(s.exec.v)}, {"t_tter_ms", stats_json(s.tter.v)},
-                   {"solve_ms", stats_json(s.solve.v)}, {"commands_seen", s.timed}, {"commands_timed", s.complete},
+    j["timing"] = {{"rtt_ms", stats::summary_json(s.rtt.v)}, {"t_ttre_ms", stats::summary_json(s.ttre.v)},
+                   {"t_exec_ms", stats::summary_json(s.exec.v)}, {"t_tter_ms", stats::summary_json(s.tter.v)},
+                   {"solve_ms", stats::summary_json(s.solve.v)}, {"commands_seen", s.timed}, {"commands_timed", s.complete},
                    {"complete_chain_fraction", chain.fraction},
                    {"warmup_s", config.stats_warmup_s}};
     j["deadline"] = {{"period_ms", ns_to_s(period_ns) * 1e3}, {"cycles", d.cycles}, {"on_time", d.on_time},
@@ -318,7 +317,7 @@ struct FleetSim::Impl {
     const auto late = stats::summarize(lateness_ms.v);
     fleet_json["process"] = {{"executable", "edgefly-fleet-sim"}, {"wall_s", ctx.elapsed_s()}, {"cpu_user_s", user_s},
                              {"cpu_system_s", sys_s}, {"cpu_pct", 100.0 * (user_s + sys_s) / std::max(1e-9, ctx.elapsed_s())},
-                             {"sim_thread_cpu_s", sim_thread_cpu_s}, {"tick_lateness_ms", stats_json(lateness_ms.v)},
+                             {"sim_thread_cpu_s", sim_thread_cpu_s}, {"tick_lateness_ms", stats::summary_json(lateness_ms.v)},
                              {"overrun_cycles", overruns}, {"stagger", config.stagger}};
     nlohmann::json vehicles = nlohmann::json::object();
     for (auto& sp : sims) {
@@ -353,8 +352,8 @@ struct FleetSim::Impl {
   }
 };
 
-FleetSim::FleetSim(app::Context& ctx, const FleetSimConfig& config) : impl_(std::make_unique<Impl>(ctx, config)) {}
-FleetSim::~FleetSim() = default;
-void FleetSim::run() { impl_->run(); }
+FleetSimNode::FleetSimNode(app::Context& ctx, const FleetSimConfig& config) : impl_(std::make_unique<Impl>(ctx, config)) {}
+FleetSimNode::~FleetSimNode() = default;
+void FleetSimNode::run() { impl_->run(); }
 
 }  // namespace edgefly::fleet

@@ -1,5 +1,5 @@
-// edgefly-fleet-sim: the robot side of N vehicles in one process (see fleet_sim.hpp).
-#include "fleet_sim.hpp"
+// edgefly-fleet-sim: the robot side of N vehicles in one process (see fleet_sim_node.hpp).
+#include "fleet_sim_node.hpp"
 #include "vehicles_flag.hpp"
 
 #include <CLI/CLI.hpp>
@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
         cli.add_option("--vehicles", config.fleet.vehicles, "vehicles to simulate (config: fleet.vehicles)");
       },
       [&](edgefly::app::Context& ctx) {
-        edgefly::fleet::FleetSim sim(ctx, config);
+        edgefly::fleet::FleetSimNode sim(ctx, config);
         sim.run();
       });
 }

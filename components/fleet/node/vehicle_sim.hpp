@@ -1,7 +1,7 @@
 // One vehicle of edgefly-fleet-sim without its DDS endpoints: the simulated multirotor (vehicle
 // core), its relay (relay::RelayCycle, the very per-cycle path of edgefly-command-relay) and its
 // reference (a phase-shifted copy of the trajectory at its own altitude), with the statistics its
-// summary.json reports. FleetSim owns the writers, the reader, the lock and the logs, and calls
+// summary.json reports. FleetSimNode owns the writers, the reader, the lock and the logs, and calls
 // on_command() and tick(); tests call them directly and count allocations
 // (test/unit/fleet/test_fleet_cycle.cpp: none per cycle).
 #pragma once
