@@ -42,37 +42,11 @@ fly() {  # fly MODE INDEX
     sleep 1
   done
   wait "$launch" || { echo "flight $run failed (log /tmp/$run.log)" >&2; exit 1; }
-  results+=("$(python3 - "runs/$run" "$mode" "$t0" "$c0" "$t1" "$c1" "$tck" <<'PY'
-import json, os, sys
-run, mode, t0, c0, t1, c1, tck = sys.argv[1:]
-s = json.load(open(f"{run}/summary.json"))
-rec = 100.0 * (float(c1) - float(c0)) / float(tck) / (float(t1) - float(t0))
-mcap = os.path.getsize(f"{run}/flight.mcap") if os.path.exists(f"{run}/flight.mcap") else 0
-print(json.dumps({"run": run, "mcap": mode == "true", "rtt_median_ms": s["timing"]["rtt_ms"]["median"],
-                  "rtt_p99_ms": s["timing"]["rtt_ms"]["p99"], "mpc_cpu_pct": s["cpu"]["edgefly-mpc"]["total_pct"],
-                  "recorder_cpu_pct": rec, "mcap_bytes": mcap, "duration_s": s["duration_s"],
-                  "host_cpu_pct": s["cpu"]["host"]["total_pct"], "loadavg_1min": float(open("/proc/loadavg").read().split()[0])}))
-PY
-)")
+  results+=("$(python3 test/tools/verdicts.py mcap-overhead-row "runs/$run" "$mode" "$t0" "$c0" "$t1" "$c1" "$tck")")
   echo "${results[-1]}"
 }
 for i in $(seq 1 "$pairs"); do
   fly true "$i"
   fly false "$i"
 done
-printf '%s\n' "${results[@]}" | python3 -c '
-import json, statistics, sys
-rows = [json.loads(l) for l in sys.stdin if l.strip()]
-med = {}
-for on in (True, False):
-    r = [x for x in rows if x["mcap"] == on]
-    m = {k: statistics.median(x[k] for x in r) for k in ("rtt_median_ms", "rtt_p99_ms", "mpc_cpu_pct", "recorder_cpu_pct", "mcap_bytes")}
-    m["flights"] = len(r)
-    med["on" if on else "off"] = m
-json.dump({"flights": rows, "median": med}, open(sys.argv[1], "w"), indent=2)
-print("medians over %d alternating pairs (%s):" % (med["on"]["flights"], sys.argv[1]))
-print("  %-10s %14s %11s %10s %15s %15s" % ("", "RTT median ms", "RTT p99 ms", "MPC CPU %", "recorder CPU %", "flight.mcap MB"))
-for k in ("on", "off"):
-    x = med[k]
-    print("  mcap %-5s %14.3f %11.3f %10.2f %15.2f %15.2f" % (k, x["rtt_median_ms"], x["rtt_p99_ms"], x["mpc_cpu_pct"], x["recorder_cpu_pct"], x["mcap_bytes"] / 1e6))
-' "runs/$tag.json"
+printf '%s\n' "${results[@]}" | python3 test/tools/verdicts.py mcap-overhead-medians "runs/$tag.json"

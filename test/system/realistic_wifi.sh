@@ -24,21 +24,4 @@ timeout 150 edgefly-launch bringup/launch/wifi.launch.yaml --color never --var P
 python3 test/tools/check_run.py "runs/$run" --rms-max "$rms_max" --max-error-max "$max_error_max" --chain-min 0.99 \
   --final-state NOMINAL --states-exclude LAND --min-commands 800
 # The score is on the exact state, and the link really was the realistic one.
-python3 - "runs/$run" <<'PY'
-import json, sys
-run = sys.argv[1]
-s = json.load(open(f"{run}/summary.json"))
-link = json.load(open(f"{run}/link_emulator.json"))
-ok = True
-def check(name, value, good, bound):
-    global ok
-    print(f"  {'ok  ' if good else 'FAIL'} {name}: {value} ({bound})")
-    ok &= good
-check("tracking scored on", s["tracking"].get("odometry_topic"), s["tracking"].get("odometry_topic") == "ground_truth/odometry",
-      "== ground_truth/odometry")
-spikes = link["uplink"]["delay_spikes"] + link["downlink"]["delay_spikes"]
-check("delay spikes drawn (both directions)", spikes, spikes > 0, "> 0: the heavy tail is on")
-lost = link["uplink"]["lost_in_burst"] + link["downlink"]["lost_in_burst"]
-check("samples lost in bursts", lost, lost > 0, "> 0: the Gilbert-Elliott chain is on")
-sys.exit(0 if ok else 1)
-PY
+python3 test/tools/verdicts.py realistic-link "runs/$run"

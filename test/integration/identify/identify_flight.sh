@@ -30,13 +30,7 @@ make_cfg() {
 }
 # The shipped mpc.yaml carries the identified model already: start from the generic built-in one.
 mkdir -p "runs/$run_a"
-python3 - bringup/uav1/mpc.yaml "runs/$run_a/mpc-generic.yaml" <<'PY'
-import sys, yaml
-c = yaml.safe_load(open(sys.argv[1]))
-assert "model" in c, "bringup/uav1/mpc.yaml has no model block: this test's premise changed"
-del c["model"]
-yaml.safe_dump(c, open(sys.argv[2], "w"), sort_keys=False)
-PY
+python3 test/tools/verdicts.py strip-key bringup/uav1/mpc.yaml "runs/$run_a/mpc-generic.yaml" model
 make_cfg "runs/$run_a/cfg-generic" "runs/$run_a/mpc-generic.yaml"
 
 echo "== 1. flight with the generic model ($trajectory, ${duration} s)"
@@ -56,36 +50,4 @@ timeout 150 edgefly-launch bringup/launch/loopback.launch.yaml --color never \
   --var TRAJECTORY="$trajectory" --var DURATION="$duration" --var RUN_NAME="$run_b" --var DS_PORT=11914 \
   --var CFG="$root/$cfg"
 
-python3 - "runs/$run_a" "runs/$run_b" <<'PY'
-import json, sys
-a, b = sys.argv[1], sys.argv[2]
-fit = json.load(open(f"{a}/identify.json"))
-ok = True
-def check(cond, text):
-    global ok
-    ok = ok and cond
-    print(f"  {'ok  ' if cond else 'FAIL'} {text}")
-check(fit["solver"]["usable"], "fit usable: " + fit["solver"]["report"])
-for ch in ("vx_mps", "vy_mps"):
-    before = fit["residual_rms"]["horizon"]["before"][ch]
-    after = fit["residual_rms"]["horizon"]["after"][ch]
-    check(after < before, f"{ch} 10-step prediction RMS {before:.5f} -> {after:.5f}")
-for name, p in fit["parameters"].items():
-    print(f"       {p['key']:32s} {p['initial']:9.4f} -> {p['identified']:9.4f} (+- {p['stddev']:.2g})")
-# The simulated Firefly's attitude loop is tuned to K ~ 1, tau ~ 0.1 s (attitude_controller.hpp).
-for name in ("roll_gain", "pitch_gain"):
-    check(0.8 <= fit["parameters"][name]["identified"] <= 1.2, f"{name} within [0.8, 1.2]")
-for name in ("roll_time_constant_s", "pitch_time_constant_s"):
-    check(0.05 <= fit["parameters"][name]["identified"] <= 0.2, f"{name} within [0.05, 0.2] s")
-check(0.9 <= fit["parameters"]["thrust_scale"]["identified"] <= 1.1, "thrust_scale within [0.9, 1.1]")
-sa, sb = json.load(open(f"{a}/summary.json")), json.load(open(f"{b}/summary.json"))
-# Tracking of a real-time loop on a loaded host is dominated by late plans: compare only healthy runs.
-for name, s in (("default", sa), ("identified", sb)):
-    p99 = s["timing"]["rtt_ms"]["p99"]
-    check(p99 <= 20.0, f"{name} run: RTT p99 {p99:.1f} ms <= 20 (else the host is overloaded and the comparison is void)")
-ra, rb = sa["tracking"], sb["tracking"]
-ea, eb = ra["rms_error_after_ramp_m"], rb["rms_error_after_ramp_m"]
-check(ra["samples"] > 0 and rb["samples"] > 0, f"tracking samples {ra['samples']}, {rb['samples']}")
-check(eb <= 1.05 * ea + 0.005, f"RMS tracking error after ramp: default {ea:.4f} m, identified {eb:.4f} m (<= 1.05 x + 5 mm)")
-sys.exit(0 if ok else 1)
-PY
+python3 test/tools/verdicts.py identify "runs/$run_a" "runs/$run_b"

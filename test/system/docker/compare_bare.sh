@@ -54,30 +54,5 @@ for mode in shm udp; do
   runs+=("docker-$mode=$SUMMARY")
 done
 
-python3 - "$WORK/compare.json" "${runs[@]}" <<'PY'
-import json, sys
-out, rows = sys.argv[1], []
-for arg in sys.argv[2:]:
-    name, path = arg.split("=", 1)
-    s = json.load(open(path))
-    cpu = s.get("cpu", {})
-    # bare: the MPC process (recorder.yaml's cpu.processes); docker: the MPC container's cgroup.
-    src = cpu.get("mpc") if cpu.get("mpc", {}).get("samples") else cpu.get("edgefly-mpc", {})
-    t = s["timing"]
-    rows.append({"run": name, "rtt_median_ms": t["rtt_ms"]["median"], "rtt_p99_ms": t["rtt_ms"]["p99"],
-                 "rtt_count": t["rtt_ms"]["count"], "solve_median_ms": t["solve_ms"]["median"],
-                 "mpc_us_pct": src.get("us_pct"), "mpc_sy_pct": src.get("sy_pct"),
-                 "mpc_cpu_source": src.get("kind"), "host_total_pct": cpu.get("host", {}).get("total_pct"),
-                 "rms_after_ramp_m": s["tracking"]["rms_error_after_ramp_m"],
-                 "final_state": s["relay"]["final_state"], "summary": path})
-fmt = "{:<11} {:>9} {:>9} {:>7} {:>10} {:>8} {:>8} {:>8} {:>9} {:>8}"
-print(fmt.format("run", "rtt_med", "rtt_p99", "n", "solve_med", "mpc_us%", "mpc_sy%", "host%", "rms_m", "final"))
-f = lambda v, d=3: "-" if v is None else ("%.*f" % (d, v) if isinstance(v, float) else str(v))
-for r in rows:
-    print(fmt.format(r["run"], f(r["rtt_median_ms"]), f(r["rtt_p99_ms"]), r["rtt_count"], f(r["solve_median_ms"]),
-                     f(r["mpc_us_pct"], 1), f(r["mpc_sy_pct"], 1), f(r["host_total_pct"], 0),
-                     f(r["rms_after_ramp_m"]), r["final_state"]))
-json.dump(rows, open(out, "w"), indent=2)
-print("compare.json:", out)
-PY
+python3 "$REPO_ROOT/test/tools/verdicts.py" compare-bare "$WORK/compare.json" "${runs[@]}"
 log "done"

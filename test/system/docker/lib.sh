@@ -217,17 +217,7 @@ stop_recorder() {
 declare -A S
 load_summary() {
   local k v
-  while IFS=$'\t' read -r k v; do S[$k]=$v; done < <(python3 - "$SUMMARY" <<'PY'
-import json, sys
-def walk(p, v):
-    if isinstance(v, dict):
-        for k, x in v.items():
-            walk(p + [k], x)
-    else:
-        print(".".join(p) + "\t" + (json.dumps(v) if isinstance(v, list) else str(v)))
-walk([], json.load(open(sys.argv[1])))
-PY
-)
+  while IFS=$'\t' read -r k v; do S[$k]=$v; done < <(python3 "$REPO_ROOT/test/tools/verdicts.py" flatten "$SUMMARY")
 }
 j() { echo "${S[$1]-missing}"; }
 
