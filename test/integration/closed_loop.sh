@@ -2,7 +2,8 @@
 # Integration tests of the whole loop over real DDS between separate processes on loopback.
 #   closed_loop.sh circle    MPC + robot side fly the circle; RMS error after the ramp-in <= 0.10 m,
 #                            complete timing chain, RTT p99 <= 20 ms, relay NOMINAL throughout, and
-#                            the MPC's diagnostics decimated (every 10th solve) with every solve counted
+#                            the MPC's diagnostics decimated (every 10th solve) with every solve counted,
+#                            and the relay's status taken by the MPC as what the vehicle flew
 #   closed_loop.sh failsafe  hover at 2 m, then this flight's MPC hangs (SIGSTOP, by pid): from the
 #                            fault's own stamp the relay must go COAST -> FALLBACK -> LAND, in that order,
 #                            each within its configured time (failsafe.* of bringup/uav1/command_relay.yaml),
@@ -25,6 +26,8 @@ case "$mode" in
   circle)
     run_or_fail edgefly-launch timeout 150 edgefly-launch bringup/launch/loopback.launch.yaml --color never \
       --var TRAJECTORY=circle --var DURATION=28 --var RUN_NAME="$run" --var DS_PORT=11911
+    # The relay's applied-input feedback reached the MPC over DDS (its last log line).
+    python3 test/tools/verdicts.py mpc-feedback "runs/$run/logs/mpc.log" || exit 1
     exec python3 test/tools/check_run.py "runs/$run" --rms-max 0.10 --chain-min 0.99 --rtt-p99-max 20 \
       --final-state NOMINAL --states-exclude FALLBACK,LAND --diagnostics-every 10 ${EDGEFLY_CHECK_ARGS:-}
     ;;

@@ -19,12 +19,15 @@ none is ever a STALL.
                                         (test/system/docker/compare_bare.sh)
   verdicts.py flatten SUMMARY           summary.json as "a.b.c<TAB>value" lines, lists as JSON
                                         (test/system/docker/lib.sh's load_summary)
+  verdicts.py mpc-feedback MPC_LOG      the relay's applied-input feedback reached edgefly-mpc: its
+                                        "done:" line (test/integration/closed_loop.sh circle)
 """
 import argparse
 import bisect
 import csv
 import json
 import os
+import re
 import statistics
 import sys
 
@@ -59,6 +62,30 @@ def realistic_link(run):
     v.check("delay spikes drawn (both directions)", spikes, spikes > 0, "> 0: the heavy tail is on")
     lost = link["uplink"]["lost_in_burst"] + link["downlink"]["lost_in_burst"]
     v.check("samples lost in bursts", lost, lost > 0, "> 0: the Gilbert-Elliott chain is on")
+    return v.code()
+
+
+# edgefly-mpc's last line (mpc_node.cpp, log_summary).
+MPC_DONE = re.compile(r"done: (\d+) solves, (\d+) safe plans; relay feedback: (\d+) statuses taken, (\d+) refused; "
+                      r"(\d+) solves predicted with it, (\d+) without")
+FEEDBACK_SHARE_MIN = 0.9
+
+
+def mpc_feedback(log):
+    """edgefly-mpc took the relay's status as what the vehicle flew (RelayStatus.applied*) and predicted
+    with it: statuses taken, none refused, and at least FEEDBACK_SHARE_MIN of the solves used it (the
+    first ones, before the first status, cannot)."""
+    v = stalls.Verdict()
+    with open(log) as f:
+        found = [m for m in map(MPC_DONE.search, f) if m]
+    v.count("edgefly-mpc 'done:' lines", len(found), 1)
+    if found:
+        solves, _, taken, refused, with_fb, _ = (int(x) for x in found[-1].groups())
+        v.count("relay statuses taken as feedback", taken, 1)
+        v.check("relay statuses refused", refused, refused == 0, "== 0")
+        share = with_fb / solves if solves else float("nan")
+        v.check("solves predicted with the relay's feedback", f"{with_fb} of {solves}", share >= FEEDBACK_SHARE_MIN,
+                f">= {FEEDBACK_SHARE_MIN:.0%}")
     return v.code()
 
 
@@ -334,6 +361,8 @@ def main(argv=None):
     p.add_argument("runs", nargs="*", metavar="NAME=SUMMARY")
     p = sub.add_parser("flatten", help="summary.json as dotted.key<TAB>value lines")
     p.add_argument("summary")
+    p = sub.add_parser("mpc-feedback", help="the relay's applied-input feedback reached edgefly-mpc (its log)")
+    p.add_argument("log")
     a = ap.parse_args(argv)
 
     if a.cmd == "realistic-link":
@@ -350,6 +379,8 @@ def main(argv=None):
         return mcap_overhead_medians(a.out, sys.stdin)
     if a.cmd == "compare-bare":
         return compare_bare(a.out, a.runs)
+    if a.cmd == "mpc-feedback":
+        return mpc_feedback(a.log)
     return flatten(a.summary)
 
 

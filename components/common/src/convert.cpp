@@ -343,6 +343,9 @@ void to_msg(const RelayStatusSample& in, edgefly::msg::RelayStatus& out) {
   out.rejected_coverage(in.rejected_coverage);
   out.odom_rejected(in.odom_rejected);
   out.last_command_rtt_ms(in.last_command_rtt_ms);
+  to_msg(in.applied, out.applied());
+  out.applied_from_plan(in.applied_from_plan);
+  out.applied_seq(in.applied_seq);
 }
 
 bool from_msg(const edgefly::msg::RelayStatus& in, RelayStatusSample& out) {
@@ -359,7 +362,13 @@ bool from_msg(const edgefly::msg::RelayStatus& in, RelayStatusSample& out) {
   out.rejected_coverage = in.rejected_coverage();
   out.odom_rejected = in.odom_rejected();
   out.last_command_rtt_ms = in.last_command_rtt_ms();
-  return in.state() < wire::kRelayStateCount;
+  from_msg(in.applied(), out.applied);
+  out.applied_from_plan = in.applied_from_plan();
+  out.applied_seq = in.applied_seq();
+  // A state off the wire's list, or a non-finite applied input, is not a status to act on.
+  return in.state() < wire::kRelayStateCount && std::isfinite(out.applied.thrust_mps2) &&
+         std::isfinite(out.applied.roll_rad) && std::isfinite(out.applied.pitch_rad) &&
+         std::isfinite(out.applied.yaw_rate_rad_s);
 }
 
 }  // namespace edgefly::convert

@@ -63,6 +63,7 @@ struct MpcFleetNode::Impl {
     std::unique_ptr<dds::OdometryReader> odom_reader;
     std::unique_ptr<dds::ReferenceReader> ref_reader;
     std::unique_ptr<dds::LoopTimingReader> timing_reader;
+    std::unique_ptr<dds::RelayStatusReader> status_reader;  // what the vehicle flew (delay prediction)
 
     Slot(const VehicleSlot& w, int i, const MpcFleetConfig& c, metrics::Registry& registry, std::size_t cap)
         : where(w),
@@ -117,6 +118,16 @@ struct MpcFleetNode::Impl {
             std::lock_guard<std::mutex> lock(s.mutex);
             s.cycle.on_loop_timing(m);
           });
+      try {  // optional, as in edgefly-mpc: an older PKI may not grant it
+        s.status_reader = std::make_unique<dds::RelayStatusReader>(
+            p, dds::topic_name(ns, "relay/status"), dds::Qos::status(),
+            [&s](const edgefly::msg::RelayStatus& m, const dds::SampleMeta&) {
+              std::lock_guard<std::mutex> lock(s.mutex);
+              s.cycle.on_relay_status(m);  // a refusal is counted in /metrics
+            });
+      } catch (const std::runtime_error& e) {
+        warn(std::string(e.what()) + ": predicting without the relay's applied-input feedback (re-run scripts/make-pki)");
+      }
     }
   }
 
@@ -233,6 +244,7 @@ struct MpcFleetNode::Impl {
       s->odom_reader.reset();
       s->ref_reader.reset();
       s->timing_reader.reset();
+      s->status_reader.reset();
     }
     report();
   }
@@ -257,6 +269,10 @@ struct MpcFleetNode::Impl {
       vehicles[s.where.ns] = {{"solves", s.cycle.solves()},
                               {"safe_plans", s.cycle.safe_plans()},
                               {"skipped_rate", gate.skipped_rate()},
+                              {"relay_feedback", {{"taken", s.cycle.feedback_taken()},
+                                                  {"refused", s.cycle.feedback_refused()},
+                                                  {"solves_with", s.cycle.controller().steps_with_feedback()},
+                                                  {"solves_without", s.cycle.controller().steps_without_feedback()}}},
                               {"status_counts", status_json(s.status_counts)},
                               {"odom_rejected", gate.rejected().total()},
                               {"odom_rejected_by_reason", {{"nonfinite", gate.rejected().nonfinite},

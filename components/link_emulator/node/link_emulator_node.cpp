@@ -9,6 +9,7 @@
 #include <edgefly/msg/LoopTimingPubSubTypes.h>
 #include <edgefly/msg/MpcCommandPubSubTypes.h>
 #include <edgefly/msg/MpcDiagnosticsPubSubTypes.h>
+#include <edgefly/msg/RelayStatusPubSubTypes.h>
 #include <nav_msgs/msg/OdometryPubSubTypes.h>
 #include <trajectory_msgs/msg/MultiDOFJointTrajectoryPubSubTypes.h>
 
@@ -217,6 +218,9 @@ struct LinkEmulatorNode::Impl {
         ctx, robot, edge, "reference", dds::Qos::state(), up, start));
     fw.push_back(std::make_unique<TypedForwarder<edgefly::msg::LoopTiming, edgefly::msg::LoopTimingPubSubType>>(
         ctx, robot, edge, "relay/loop_timing", dds::Qos::stream(50), up, start));
+    // The relay's status: what the vehicle flew, for the MPC's delay prediction.
+    fw.push_back(std::make_unique<TypedForwarder<edgefly::msg::RelayStatus, edgefly::msg::RelayStatusPubSubType>>(
+        ctx, robot, edge, "relay/status", dds::Qos::status(), up, start));
     fw.push_back(std::make_unique<TypedForwarder<edgefly::msg::MpcCommand, edgefly::msg::MpcCommandPubSubType>>(
         ctx, edge, robot, "mpc/command", dds::Qos::command(), down, start));
     fw.push_back(

@@ -17,7 +17,7 @@ struct NodeConfig {
   int edge_domain_id = 1;    // domain of the edge-side MPC
   int seed = 1;
   std::string output_json;   // "" = none; else the realized delays per topic, written at the end
-  DirectionParams uplink;    // robot -> edge (odometry, reference, loop timing)
+  DirectionParams uplink;    // robot -> edge (odometry, reference, loop timing, relay status)
   DirectionParams downlink;  // edge -> robot (MPC command, diagnostics)
   OutageParams outages;      // random short outages of the whole link (both directions at once)
   NodeConfig();

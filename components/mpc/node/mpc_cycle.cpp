@@ -40,7 +40,15 @@ MpcCycle::MpcCycle(const Params& mpc, const GateParams& gate, const CycleOptions
                                      {50, 100, 150, 200, 250, 300, 400, 500, 750, 1000, 2000, 5000, 10000}, labels)),
       m_exec_ms_(registry.histogram("edgefly_mpc_exec_ms", "odometry receive to command send (T_exec), queueing included",
                                     {0.25, 0.5, 1, 2, 3, 5, 7.5, 10, 20, 50}, labels)),
-      m_delay_s_(registry.gauge("edgefly_mpc_delay_compensation_s", "delay the state was predicted ahead", labels)) {
+      m_delay_s_(registry.gauge("edgefly_mpc_delay_compensation_s", "delay the state was predicted ahead", labels)),
+      m_feedback_(registry.counter("edgefly_mpc_relay_feedback_total",
+                                   "relay status messages taken as what the vehicle flew (delay prediction)", labels)),
+      m_feedback_rejected_(registry.counter("edgefly_mpc_relay_feedback_rejected_total",
+                                            "relay status messages refused: unknown state or non-finite input", labels)),
+      m_steps_without_feedback_(registry.counter(
+          "edgefly_mpc_steps_without_feedback_total",
+          "solves that had no fresh relay feedback (predicted with every plan sent; delay.feedback_max_age_s)",
+          labels)) {
   for (int r = 0; r < kOdomRejectReasons; ++r)
     m_odom_rejected_[static_cast<std::size_t>(r)] =
         &registry.counter("edgefly_mpc_odom_rejected_total", "odometry rejected, by reason (the input gate's checks)",
@@ -52,6 +60,7 @@ MpcCycle::MpcCycle(const Params& mpc, const GateParams& gate, const CycleOptions
   cmd_.controller_id = options.controller_id;
   cmd_.edge_host_id = options.edge_host_id;
   diag_.controller_id = options.controller_id;
+  status_in_.active_controller.reserve(64);  // controller ids are short: converting a status then allocates nothing
   diag_.backend = mpc.solver;
   // A preview of up to ~10 s at 100 Hz (reference.preview_s); a longer one allocates once, on arrival.
   constexpr std::size_t kPreviewSamples = 1024;
@@ -114,6 +123,31 @@ void MpcCycle::on_loop_timing(const edgefly::msg::LoopTiming& m) {
   gate_.on_rtt_ms(timing_in_.rtt_ms);
 }
 
+bool MpcCycle::on_relay_status(const edgefly::msg::RelayStatus& m) {
+  if (!convert::from_msg(m, status_in_)) {
+    ++feedback_refused_;
+    m_feedback_rejected_.inc();
+    return false;
+  }
+  using Kind = AppliedFeedback::Kind;
+  AppliedFeedback f;
+  f.stamp_ns = status_in_.stamp_ns;
+  f.seq = status_in_.applied_seq;
+  f.input = status_in_.applied;
+  if (status_in_.state == RelayState::kWait || status_in_.state == RelayState::kDisarmed)
+    f.kind = Kind::kIdle;
+  else if (!status_in_.applied_from_plan)
+    f.kind = Kind::kRelayInput;
+  else
+    f.kind = status_in_.active_controller == options_.controller_id ? Kind::kOwnPlan : Kind::kOtherPlan;
+  if (have_feedback_ && f.stamp_ns <= feedback_.stamp_ns) return true;  // older than the one held
+  feedback_ = f;
+  have_feedback_ = true;
+  ++feedback_taken_;
+  m_feedback_.inc();
+  return true;
+}
+
 bool MpcCycle::take() {
   if (!ready()) return false;
   odom_new_ = false;
@@ -127,12 +161,17 @@ bool MpcCycle::take() {
   work_delay_s_ = gate_.delay_s();  // NaN until the relay reports: the controller uses the odometry age
   work_rejected_ = gate_.rejected();
   work_ref_rejected_ = ref_rejected_;
+  work_feedback_ = feedback_;
+  work_have_feedback_ = have_feedback_;
   return true;
 }
 
 const SolveOutcome& MpcCycle::solve() {
   const TimeNs solve_start = now_wall_ns();
-  const Result& r = controller_.step(work_odom_, work_ref_, solve_start, work_delay_s_);
+  if (work_have_feedback_) controller_.on_applied(work_feedback_);
+  const std::uint64_t without = controller_.steps_without_feedback();
+  const Result& r = controller_.step(work_odom_, work_ref_, solve_start, work_delay_s_, seq_ + 1);
+  if (controller_.steps_without_feedback() != without) m_steps_without_feedback_.inc();
   const TimeNs solve_end = now_wall_ns();
   last_solve_mono_ns_.store(now_mono_ns());
   ++solves_;
@@ -152,13 +191,13 @@ const SolveOutcome& MpcCycle::solve() {
   const bool news = r.status != Status::kOk || !same(work_rejected_, diag_rejected_) ||
                     work_ref_rejected_ != diag_ref_rejected_;
   const auto every = static_cast<std::uint64_t>(options_.diagnostics_every);
-  outcome_.diagnostics = every > 0 && (news || solves_ % every == 0);
+  outcome_.diagnostics = every > 0 && (news || solves() % every == 0);
   const TimeNs send = now_wall_ns();
   cmd_.send_ns = send;
   convert::set_send_stamp(send, cmd_msg_);
   outcome_.send_ns = send;
   if (outcome_.diagnostics) {
-    fill_diagnostics(r, seq_, send, controller_.params().horizon_steps, solves_, safe_plans_, work_rejected_,
+    fill_diagnostics(r, seq_, send, controller_.params().horizon_steps, solves(), safe_plans(), work_rejected_,
                      work_ref_rejected_, diag_);
     convert::to_msg(diag_, diag_msg_);
     diag_rejected_ = work_rejected_;

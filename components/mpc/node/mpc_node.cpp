@@ -57,6 +57,7 @@ struct MpcNode::Impl {
   std::unique_ptr<dds::OdometryReader> odom_reader;
   std::unique_ptr<dds::ReferenceReader> ref_reader;
   std::unique_ptr<dds::LoopTimingReader> timing_reader;
+  std::unique_ptr<dds::RelayStatusReader> status_reader;  // what the vehicle flew (delay prediction)
 
   Impl(app::Context& c, const NodeConfig& cfg)
       : ctx(c),
@@ -95,6 +96,20 @@ struct MpcNode::Impl {
           std::lock_guard<std::mutex> lock(mutex);
           cycle.on_loop_timing(m);
         });
+    // What the vehicle flew. Optional: a PKI made before this reader existed may not grant it, and
+    // the loop then flies as before, predicting with every plan sent.
+    try {
+      status_reader = std::make_unique<dds::RelayStatusReader>(
+          p, ctx.topic("relay/status"), dds::Qos::status(),
+          [this](const edgefly::msg::RelayStatus& m, const dds::SampleMeta&) {
+            std::lock_guard<std::mutex> lock(mutex);
+            if (!cycle.on_relay_status(m))
+              warn_log.warn(ctx.log(), "relay status refused: state {} or a non-finite applied input", m.state());
+          });
+    } catch (const std::runtime_error& e) {
+      ctx.log().warn("{}: predicting without the relay's applied-input feedback (with DDS Security, re-run "
+                     "scripts/make-pki: the mpc role subscribes rt/*/relay/status)", e.what());
+    }
   }
 
   void on_odometry(const nav_msgs::msg::Odometry& m) {
@@ -156,15 +171,26 @@ struct MpcNode::Impl {
     if (config.solve_in_receive_thread) {
       while (!ctx.sleep_or_shutdown(std::chrono::milliseconds(100))) {
       }
-      return;
-    }
-    while (!ctx.shutdown_requested()) {
-      {
-        std::unique_lock<std::mutex> lock(mutex);
-        if (!cv.wait_for(lock, std::chrono::milliseconds(100), [&] { return cycle.ready(); })) continue;
+    } else {
+      while (!ctx.shutdown_requested()) {
+        {
+          std::unique_lock<std::mutex> lock(mutex);
+          if (!cv.wait_for(lock, std::chrono::milliseconds(100), [&] { return cycle.ready(); })) continue;
+        }
+        solve_if_due();
       }
-      solve_if_due();
     }
+    log_summary();
+  }
+
+  // The flight in one line: what was solved, and whether the relay's feedback reached this MPC.
+  void log_summary() {
+    std::lock_guard<std::mutex> lock(mutex);
+    const Controller& c = cycle.controller();
+    ctx.log().info("done: {} solves, {} safe plans; relay feedback: {} statuses taken, {} refused; {} solves "
+                   "predicted with it, {} without (none fresh: delay.feedback_max_age_s)",
+                   cycle.solves(), cycle.safe_plans(), cycle.feedback_taken(), cycle.feedback_refused(),
+                   c.steps_with_feedback(), c.steps_without_feedback());
   }
 };
 

@@ -101,6 +101,37 @@ class Identify(unittest.TestCase):
         self.assertIn("  FAIL identified run: RTT p99 25.0 ms <= 20", out)
 
 
+def mpc_log(line):
+    d = tempfile.mkdtemp(prefix="fake-mpc-log-", dir=TMP)
+    path = os.path.join(d, "mpc.log")
+    with open(path, "w") as f:
+        f.write("02:23:26.697 info [mpc] inputs arrived: solving at up to 100 Hz (in the DDS receive thread)\n")
+        if line:
+            f.write(f"02:23:38.000 info [mpc] {line}\n")
+    return path
+
+
+DONE = ("done: 2790 solves, 0 safe plans; relay feedback: {taken} statuses taken, {refused} refused; {with_} solves "
+        "predicted with it, {without} without (none fresh: delay.feedback_max_age_s)")
+
+
+class MpcFeedback(unittest.TestCase):
+    def test_feedback_used_passes(self):
+        code, out = run_verdicts("mpc-feedback", mpc_log(DONE.format(taken=560, refused=0, with_=2787, without=3)))
+        self.assertEqual(code, 0, out)
+        self.assertIn("ok   solves predicted with the relay's feedback: 2787 of 2790", out)
+
+    def test_feedback_missing_fails(self):  # e.g. the MPC could not subscribe the relay's status
+        code, out = run_verdicts("mpc-feedback", mpc_log(DONE.format(taken=0, refused=0, with_=0, without=2790)))
+        self.assertEqual(code, 1, out)
+        self.assertIn("FAIL samples: relay statuses taken as feedback: 0", out)
+
+    def test_no_done_line_fails(self):  # an MPC killed before its summary, or an older binary
+        code, out = run_verdicts("mpc-feedback", mpc_log(""))
+        self.assertEqual(code, 1, out)
+        self.assertIn("FAIL samples: edgefly-mpc 'done:' lines: 0", out)
+
+
 class Tables(unittest.TestCase):
     def test_strip_key(self):
         d = tempfile.mkdtemp(dir=TMP)

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <regex>
 #include <sstream>
 
@@ -303,7 +304,7 @@ TEST(ConvertLoopTiming, RoundTripsEveryField) {
   EXPECT_EQ(out.offset_exact, in.offset_exact);
 }
 
-TEST(ConvertRelayStatus, RoundTripsEveryFieldAndRefusesAnUnknownState) {
+TEST(ConvertRelayStatus, RoundTripsEveryFieldAndRefusesAnUnknownStateOrANonFiniteInput) {
   RelayStatusSample in;
   in.stamp_ns = kStamp;
   in.state = RelayState::kFallback;
@@ -318,6 +319,9 @@ TEST(ConvertRelayStatus, RoundTripsEveryFieldAndRefusesAnUnknownState) {
   in.rejected_coverage = 5;
   in.odom_rejected = 6;
   in.last_command_rtt_ms = 0.75;
+  in.applied = {9.5, 0.01, -0.02, 0.03};
+  in.applied_from_plan = true;
+  in.applied_seq = 1234567;
   edgefly::msg::RelayStatus m;
   to_msg(in, m);
   EXPECT_EQ(m.state(), edgefly::msg::RelayStatus_Constants::STATE_FALLBACK);
@@ -337,6 +341,16 @@ TEST(ConvertRelayStatus, RoundTripsEveryFieldAndRefusesAnUnknownState) {
   EXPECT_EQ(out.rejected_coverage, in.rejected_coverage);
   EXPECT_EQ(out.odom_rejected, in.odom_rejected);
   EXPECT_EQ(out.last_command_rtt_ms, in.last_command_rtt_ms);
+  EXPECT_EQ(out.applied.thrust_mps2, in.applied.thrust_mps2);
+  EXPECT_EQ(out.applied.roll_rad, in.applied.roll_rad);
+  EXPECT_EQ(out.applied.pitch_rad, in.applied.pitch_rad);
+  EXPECT_EQ(out.applied.yaw_rate_rad_s, in.applied.yaw_rate_rad_s);
+  EXPECT_EQ(out.applied_from_plan, in.applied_from_plan);
+  EXPECT_EQ(out.applied_seq, in.applied_seq);
+  m.applied().roll_rad(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_FALSE(from_msg(m, out));  // the MPC would predict with it
+  m.applied().roll_rad(0.01);
+  EXPECT_TRUE(from_msg(m, out));   // control: the same message with a finite input
   m.state(6);  // one past DISARMED
   EXPECT_FALSE(from_msg(m, out));
 }

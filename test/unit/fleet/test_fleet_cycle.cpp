@@ -67,6 +67,9 @@ struct Fleet {
       mpc::MpcCycle& m = *mpcs[i];
       v.tick(g_now_ns, with_reference, with_status);
       if (with_reference) m.commit_reference(m.convert_reference(v.reference_msg()));
+      if (with_status) {
+        EXPECT_TRUE(m.on_relay_status(v.status_msg()));  // what the vehicle flew
+      }
       if (m.on_odometry(v.odometry_msg(), g_now_ns + 300'000) || !m.take()) continue;
       m.solve();
       const relay::CommandResult& r = v.on_command(m.command_msg(), g_now_ns + 600'000);
@@ -97,6 +100,7 @@ TEST(FleetCycle, ThreeVehiclesFlyWithoutAllocatingPerCycle) {
     EXPECT_GT(v.vehicle().state().p_W.z(), 1.0);  // it took off
     EXPECT_EQ(fleet.mpcs[i]->gate().rejected().total(), 0u);
     EXPECT_EQ(fleet.mpcs[i]->gate().skipped_rate(), 0u);
+    EXPECT_GT(fleet.mpcs[i]->controller().steps_with_feedback(), 500u);  // the relay's feedback was used
   }
   EXPECT_EQ(operator_new, 0);
   EXPECT_EQ(eigen, 0);

@@ -16,3 +16,14 @@ gtest_discover_tests(edgefly_mpc_gate_tests PROPERTIES SKIP_REGULAR_EXPRESSION "
 # and no allocation per cycle (operator new and Eigen's heap, the libraries recompiled to check it).
 edgefly_add_alloc_test(edgefly_mpc_cycle_tests SOURCES test_mpc_cycle.cpp
   RECOMPILE edgefly::mpc_core edgefly::mpc_cycle edgefly::convert LINK nlohmann_json::nlohmann_json)
+
+# The relay's applied-input feedback reaching the MPC, and the bump-free return after FALLBACK: the
+# two per-cycle paths (RelayCycle, MpcCycle) closed over a simulated link, with the feedback off as
+# the control.
+if(TARGET edgefly::relay_cycle)  # command_relay is part of this build
+  add_executable(edgefly_mpc_feedback_tests test_applied_feedback.cpp)
+  target_link_libraries(edgefly_mpc_feedback_tests PRIVATE edgefly::mpc_cycle edgefly::relay_cycle GTest::gtest_main
+    edgefly_warnings)
+  gtest_discover_tests(edgefly_mpc_feedback_tests PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" LABELS unit
+    DISCOVERY_TIMEOUT 30)
+endif()

@@ -140,6 +140,11 @@ TEST(MpcCycleNoAlloc, OneCycleAllocatesNothingOnceWarm) {
   edgefly::msg::LoopTiming timing;
   timing.controller_id("mpc-replica-with-a-long-name");
   timing.rtt_ms(0.6);
+  edgefly::msg::RelayStatus status;  // the relay's feedback: playing this replica's plans
+  status.state(edgefly::msg::RelayStatus_Constants::STATE_NOMINAL);
+  status.active_controller("mpc-replica-with-a-long-name");
+  status.applied_from_plan(true);
+  status.applied().thrust_mps2(9.81);
   long operator_new = 0, eigen = 0;
   int solved = 0;
   for (int i = 0; i < 80; ++i) {
@@ -151,6 +156,9 @@ TEST(MpcCycleNoAlloc, OneCycleAllocatesNothingOnceWarm) {
       edgefly::test::AllocationScope scope;
       cycle.commit_reference(cycle.convert_reference(loop.reference(preview)));
       cycle.on_loop_timing(timing);
+      status.header().stamp(convert::to_msg_time(loop.plant.t_ns - 5 * kMs));
+      status.applied_seq(cycle.command_msg().seq());
+      EXPECT_TRUE(cycle.on_relay_status(status));
       const bool ok = !cycle.on_odometry(loop.odometry(), receive);
       if (ok && cycle.take()) {
         const SolveOutcome& out = cycle.solve();

@@ -4,6 +4,7 @@
 
 #include "edgefly/common/params.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -91,6 +92,7 @@ const CommandResult& Relay::on_command(const MpcCommand& cmd, TimeNs now_ns) {
   plan_start_ns_ = play_on_arrival_ ? now_ns : cmd.plan_start_ns;
   plan_dt_ns_ = to_ns(cmd.dt_s);
   plan_.assign(cmd.plan.begin(), cmd.plan.end());  // capacity reserved: no allocation
+  plan_seq_ = cmd.seq;
   if (cmd.controller_id != active_controller_) {
     if (!active_controller_.empty()) ++controller_switches_;
     active_controller_ = cmd.controller_id;
@@ -191,6 +193,7 @@ AttitudeThrustCommand Relay::tick(TimeNs now_ns) {
   const double dt_s = last_tick_ns_ ? ns_to_s(now_ns - *last_tick_ns_) : 0.0;
   last_tick_ns_ = now_ns;
   PlanStep target;
+  played_plan_ = false;
   switch (state_) {
     case RelayState::kWait:
     case RelayState::kDisarmed:
@@ -199,6 +202,7 @@ AttitudeThrustCommand Relay::tick(TimeNs now_ns) {
     case RelayState::kNominal:
     case RelayState::kCoast:
       target = playback(now_ns);
+      played_plan_ = true;
       break;
     case RelayState::kFallback:
     case RelayState::kLand: {
@@ -243,6 +247,11 @@ void Relay::status(TimeNs now_ns, RelayStatusSample& out) const {
   out.rejected_coverage = counters_.rejected_by(RejectReason::kCoverage);
   out.odom_rejected = counters_.odom_rejected;
   out.last_command_rtt_ms = last_rtt_ms_;
+  // What the vehicle flew at the last tick, for the edge's delay prediction (motors idle: all 0).
+  const bool idle = state_ == RelayState::kWait || state_ == RelayState::kDisarmed;
+  out.applied = idle ? PlanStep{0.0, 0.0, 0.0, 0.0} : limiter_.last();
+  out.applied_from_plan = played_plan_ && !idle;
+  out.applied_seq = plan_seq_;
 }
 
 void Relay::reset() {
@@ -252,6 +261,8 @@ void Relay::reset() {
   limiter_.reset();
   has_plan_ = false;
   plan_.clear();
+  plan_seq_ = 0;
+  played_plan_ = false;
   last_fresh_ns_.reset();
   fresh_streak_ = 0;
   hold_valid_ = false;

@@ -72,6 +72,7 @@ void Controller::reset() {
   solver_->reset();
   sent_count_ = 0;
   have_previous_ = false;
+  have_feedback_ = false;
 }
 
 void Controller::seed_sent_input(const InputVec& u, TimeNs start_ns) {
@@ -80,6 +81,8 @@ void Controller::seed_sent_input(const InputVec& u, TimeNs start_ns) {
   sent_count_ = std::min(sent_count_ + 1, cap);
   SentPlan& p = sent_[idx(sent_head_)];
   p.start_ns = start_ns;
+  p.seq = 0;
+  p.safe = false;
   PlanStep step;
   step.thrust_mps2 = u[kThrust];
   step.roll_rad = u[kRollRef];
@@ -88,12 +91,46 @@ void Controller::seed_sent_input(const InputVec& u, TimeNs start_ns) {
   std::fill(p.steps.begin(), p.steps.end(), step);
 }
 
-const PlanStep* Controller::sent_input_at(TimeNs t_ns, TimeNs* step_end_ns) const {
+void Controller::on_applied(const AppliedFeedback& feedback) {
+  if (have_feedback_ && feedback.stamp_ns <= feedback_.stamp_ns) return;  // out of order: keep the newer
+  feedback_ = feedback;
+  have_feedback_ = true;
+}
+
+const AppliedFeedback* Controller::feedback_at(TimeNs t_ns) const {
+  if (!params_.applied_feedback || !have_feedback_ || feedback_.kind == AppliedFeedback::Kind::kIdle) return nullptr;
+  if (t_ns - feedback_.stamp_ns > s_to_ns(params_.feedback_max_age_s)) return nullptr;
+  return &feedback_;
+}
+
+bool Controller::flown(const SentPlan& p, const AppliedFeedback* fb) const {
+  if (p.safe) return false;  // the relay keeps its buffered plan (or its own hold) for a safe plan
+  if (!fb) return true;
+  switch (fb->kind) {
+    case AppliedFeedback::Kind::kOwnPlan:
+      // The plan it played, and the newer ones that had not started when it reported (they are in
+      // flight); a newer one that had started and was not playing was rejected or lost.
+      return p.seq == fb->seq || (p.seq > fb->seq && p.start_ns > fb->stamp_ns);
+    case AppliedFeedback::Kind::kRelayInput:
+      // Its own input throughout. It plays plans again only after a streak of fresh commands
+      // (failsafe.recover_count), from the arrival of the one that completes it: the window of that
+      // first plan, from its odometry to its start, was flown entirely on the relay's input. (Plans
+      // in flight cannot be told from plans the link lost.)
+      return false;
+    case AppliedFeedback::Kind::kOtherPlan:  // a standby's own plans: the best guess of the active one's
+    case AppliedFeedback::Kind::kIdle:
+      return true;
+  }
+  return true;
+}
+
+const PlanStep* Controller::sent_input_at(TimeNs t_ns, TimeNs* step_end_ns, const AppliedFeedback* fb) const {
   const TimeNs dt_ns = s_to_ns(params_.dt_s);
   const int cap = static_cast<int>(sent_.size());
   TimeNs newer_start = std::numeric_limits<TimeNs>::max();
   for (int age = 0; age < sent_count_; ++age) {
     const SentPlan& p = sent_[idx((sent_head_ - age + cap) % cap)];
+    if (!flown(p, fb)) continue;
     if (p.start_ns <= t_ns) {
       const int n = static_cast<int>(p.steps.size());
       const int j = std::min(static_cast<int>((t_ns - p.start_ns) / dt_ns), n - 1);
@@ -104,17 +141,18 @@ const PlanStep* Controller::sent_input_at(TimeNs t_ns, TimeNs* step_end_ns) cons
     newer_start = std::min(newer_start, p.start_ns);
   }
   *step_end_ns = newer_start;
-  return nullptr;
+  return fb ? &fb->input : nullptr;  // what the relay reported flying, held
 }
 
 StateVec Controller::predict(const StateVec& x_in, double* yaw_rad, TimeNs from_ns, TimeNs to_ns) const {
   StateVec x = x_in;
   Model model = data_.model;
   const TimeNs dt_ns = s_to_ns(params_.dt_s);
+  const AppliedFeedback* fb = feedback_at(from_ns);
   TimeNs t = from_ns;
   while (t < to_ns) {
     TimeNs end = 0;
-    const PlanStep* step = sent_input_at(t, &end);
+    const PlanStep* step = sent_input_at(t, &end, fb);
     end = std::min({end, to_ns, t + dt_ns});
     const double h = ns_to_s(end - t);
     const InputVec u = step ? InputVec(step->thrust_mps2, step->roll_rad, step->pitch_rad) : data_.hover_input();
@@ -179,19 +217,21 @@ void Controller::safe_plan(const char* reason) {
   solver_->reset();  // re-seed the warm start at hover
 }
 
-void Controller::remember_plan() {
+void Controller::remember_plan(std::uint64_t seq) {
   const int cap = static_cast<int>(sent_.size());
   sent_head_ = (sent_head_ + 1) % cap;
   sent_count_ = std::min(sent_count_ + 1, cap);
   SentPlan& p = sent_[idx(sent_head_)];
   p.start_ns = result_.plan_start_ns;
+  p.seq = seq;
+  p.safe = result_.status == Status::kSafePlan;
   std::copy(result_.plan.begin(), result_.plan.end(), p.steps.begin());
   have_previous_ = true;
   previous_start_ns_ = result_.plan_start_ns;
 }
 
 const Result& Controller::step(const OdometrySample& odom, const ReferencePreview& ref, TimeNs now_ns,
-                               double delay_s) {
+                               double delay_s, std::uint64_t plan_seq) {
   const int n = params_.horizon_steps;
   result_.iterations = 0;
   result_.solve_time_us = 0.0;
@@ -209,27 +249,31 @@ const Result& Controller::step(const OdometrySample& odom, const ReferencePrevie
   // 2. Validate the inputs: nothing non-finite reaches the solver or the vehicle.
   if (!finite_odometry(odom)) {
     safe_plan("non-finite odometry");
-    remember_plan();
+    remember_plan(plan_seq);
     return result_;
   }
   if (!finite_preview(ref)) {
     safe_plan("empty, non-finite or unordered reference preview");
-    remember_plan();
+    remember_plan(plan_seq);
     return result_;
   }
 
-  // 3. Measured state (attitude relative to the yaw frame), predicted over the delay.
+  // 3. Measured state (attitude relative to the yaw frame), predicted over the delay with what the
+  //    vehicle flies (the relay's feedback, when fresh, says which of the sent plans that is).
   const Eigen::Vector3d rpy = euler_zyx_rad(odom.q_W_B);
   StateVec x;
   x << odom.p_W, odom.v_W, rpy[0], rpy[1];
   double yaw = rpy[2];
+  const AppliedFeedback* fb = feedback_at(odom.stamp_ns);
+  (fb ? steps_with_feedback_ : steps_without_feedback_).fetch_add(1, std::memory_order_relaxed);
   if (delay > 0.0) x = predict(x, &yaw, odom.stamp_ns, result_.plan_start_ns);
   data_.x0 = x;
   data_.model.set_yaw(yaw);
 
-  // 4. Input last sent before plan[0] (u_{-1} of the rate cost), references, warm start.
+  // 4. Input flown just before plan[0] (u_{-1} of the rate cost: no step at the switch from the
+  //    relay's own input), references, warm start.
   TimeNs unused = 0;
-  const PlanStep* prev = sent_input_at(result_.plan_start_ns - s_to_ns(params_.dt_s), &unused);
+  const PlanStep* prev = sent_input_at(result_.plan_start_ns - s_to_ns(params_.dt_s), &unused, fb);
   data_.u_prev = prev ? InputVec(prev->thrust_mps2, prev->roll_rad, prev->pitch_rad) : data_.hover_input();
   double yaw_rate_cmd = 0.0;
   fill_references(ref, result_.plan_start_ns, yaw, &yaw_rate_cmd);
@@ -256,7 +300,7 @@ const Result& Controller::step(const OdometrySample& odom, const ReferencePrevie
          (u[idx(k)].array() <= data_.u_max.array() + 1e-9).all();
   if (!ok) {
     safe_plan("solver failed or returned a non-finite / out-of-bounds plan");
-    remember_plan();
+    remember_plan(plan_seq);
     return result_;
   }
   for (int k = 0; k < n; ++k) {
@@ -269,7 +313,7 @@ const Result& Controller::step(const OdometrySample& odom, const ReferencePrevie
   result_.status = stats.converged ? Status::kOk : Status::kMaxIterations;
   result_.cost = stats.cost;
   result_.max_defect = stats.max_defect;
-  remember_plan();
+  remember_plan(plan_seq);
   return result_;
 }
 

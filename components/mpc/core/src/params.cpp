@@ -57,6 +57,11 @@ void bind(params::Table& t, Params& p) {
   t.add("delay.compensation", &p.delay_compensation,
         "predict the measured state forward by the loop delay with the inputs already sent");
   t.add("delay.max_s", &p.max_delay_s, "[s] largest delay compensated (larger ones are clamped)", 0.0, 2.0);
+  t.add("delay.applied_feedback", &p.applied_feedback,
+        "predict with what the relay reports the vehicle flew (its status: plan and step, or its own FALLBACK/LAND "
+        "input), not with every plan sent");
+  t.add("delay.feedback_max_age_s", &p.feedback_max_age_s,
+        "[s] relay feedback older than this (robot clock, against the odometry stamp) is not used", 0.01, 10.0);
 
   t.add("solver_options.scheme", &p.scheme,
         "riccati: sqp = SQP iterations until tolerance (at most max_iterations); rti = real-time iteration, "

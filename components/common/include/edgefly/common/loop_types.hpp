@@ -89,6 +89,10 @@ struct RelayStatusSample {
   std::uint64_t rejected_coverage = 0;
   std::uint64_t odom_rejected = 0;
   double last_command_rtt_ms = 0.0;      // [ms] RTT of the newest accepted command; NaN before the first
+  // What the vehicle flew (RelayStatus.applied*): the relay's output at its last tick, mass-normalised.
+  PlanStep applied{0.0, 0.0, 0.0, 0.0};  // all 0 in WAIT / DISARMED
+  bool applied_from_plan = false;        // a step of active_controller's plan (NOMINAL, COAST)
+  std::uint64_t applied_seq = 0;         // sequence of that plan; else of the last accepted; 0 = none
 };
 
 }  // namespace edgefly

@@ -30,6 +30,7 @@ using MpcCommandWriter = Writer<edgefly::msg::MpcCommand, edgefly::msg::MpcComma
 using MpcDiagnosticsWriter = Writer<edgefly::msg::MpcDiagnostics, edgefly::msg::MpcDiagnosticsPubSubType>;
 using LoopTimingReader = Reader<edgefly::msg::LoopTiming, edgefly::msg::LoopTimingPubSubType>;
 using LoopTimingWriter = Writer<edgefly::msg::LoopTiming, edgefly::msg::LoopTimingPubSubType>;
+using RelayStatusReader = Reader<edgefly::msg::RelayStatus, edgefly::msg::RelayStatusPubSubType>;
 using RelayStatusWriter = Writer<edgefly::msg::RelayStatus, edgefly::msg::RelayStatusPubSubType>;
 
 }  // namespace edgefly::dds

@@ -102,6 +102,8 @@ class Relay {
   TimeNs plan_start_ns_ = 0, plan_dt_ns_ = 1;  // robot time of step 0 as played (arrival with on_arrival)
   std::vector<PlanStep> plan_;
   std::string active_controller_;
+  std::uint64_t plan_seq_ = 0;   // MpcCommand.seq of the buffered plan (0 before the first)
+  bool played_plan_ = false;     // the last tick output a step of the buffered plan (NOMINAL, COAST)
   std::optional<TimeNs> last_fresh_ns_;
   int fresh_streak_ = 0;
 

@@ -8,6 +8,7 @@
 #include <edgefly/mpc/problem.hpp>
 #include <edgefly/mpc/solver.hpp>
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -32,6 +33,21 @@ struct Result {
   SolveStats solve_stats;            // the optimiser's own account of the solve (where the time went)
 };
 
+/// What the relay reports the vehicle flew (RelayStatus.applied*, robot clock), as the controller
+/// uses it to predict over the delay (docs/relay.md, "Applied-input feedback").
+struct AppliedFeedback {
+  enum class Kind {
+    kOwnPlan,     // playing this controller's plan `seq` (NOMINAL, COAST)
+    kOtherPlan,   // playing another replica's plan (hot standby): its steps are unknown here
+    kRelayInput,  // the relay's own input (FALLBACK, LAND): `input`, held over the whole prediction
+    kIdle,        // WAIT, DISARMED: motors idle; nothing to predict with
+  };
+  TimeNs stamp_ns = 0;       // robot clock of the relay's tick
+  Kind kind = Kind::kIdle;
+  std::uint64_t seq = 0;     // kOwnPlan: the plan played
+  PlanStep input;            // what the relay sent to the vehicle at stamp_ns
+};
+
 class Controller {
  public:
   /// Throws params::ConfigError (every problem, naming the key) when params are invalid.
@@ -43,7 +59,19 @@ class Controller {
   /// One control step. delay_s [s]: expected odometry-sample-to-vehicle delay of this plan (the
   /// measured loop delay); NaN means "use now_ns - odom.stamp_ns" (one clock). Clamped to
   /// [0, delay.max_s]. The returned reference stays valid until the next call.
-  const Result& step(const OdometrySample& odom, const ReferencePreview& ref, TimeNs now_ns, double delay_s);
+  /// plan_seq: the sequence number the plan will be sent with (matched against the relay's feedback).
+  const Result& step(const OdometrySample& odom, const ReferencePreview& ref, TimeNs now_ns, double delay_s,
+                     std::uint64_t plan_seq = 0);
+
+  /// The relay's report of what the vehicle flew (newest stamp wins). With delay.applied_feedback,
+  /// predict() and u_{-1} then use it: plans the relay did not play (rejected, or sent while it flew
+  /// its own FALLBACK/LAND input) are not assumed flown, and its own input is held until a plan that
+  /// started after the report. Feedback older than delay.feedback_max_age_s is not used.
+  void on_applied(const AppliedFeedback& feedback);
+  /// Steps that had fresh relay feedback to predict with, and those that had none (or it was off).
+  /// Safe to read from another thread while step() runs.
+  std::uint64_t steps_with_feedback() const { return steps_with_feedback_.load(std::memory_order_relaxed); }
+  std::uint64_t steps_without_feedback() const { return steps_without_feedback_.load(std::memory_order_relaxed); }
 
   /// Forgets the warm start and the history of sent plans.
   void reset();
@@ -53,7 +81,8 @@ class Controller {
   void seed_sent_input(const InputVec& u, TimeNs start_ns);
 
   /// Forward prediction used by delay compensation: integrates the model from x (state at from_ns,
-  /// yaw yaw_rad) to to_ns with the inputs of the plans already returned (hover before the first).
+  /// yaw yaw_rad) to to_ns with the inputs the vehicle flies: the plans already returned, as far as
+  /// the relay's feedback confirms them (hover before the first; safe plans are never played).
   /// Returns the state; *yaw_rad is advanced with the commanded yaw rates.
   StateVec predict(const StateVec& x, double* yaw_rad, TimeNs from_ns, TimeNs to_ns) const;
 
@@ -64,13 +93,21 @@ class Controller {
  private:
   struct SentPlan {
     TimeNs start_ns = 0;
+    std::uint64_t seq = 0;        // as sent (0: unknown, e.g. seeded)
+    bool safe = false;            // a hover safe plan: the relay keeps its buffered plan instead
     std::vector<PlanStep> steps;  // N, preallocated
   };
-  /// The sent input applying at t_ns (latest plan started at or before t_ns), or null if none.
-  const PlanStep* sent_input_at(TimeNs t_ns, TimeNs* step_end_ns) const;
+  /// The feedback a prediction from t_ns uses: null when there is none fresh enough, the relay is
+  /// idle, or delay.applied_feedback is off.
+  const AppliedFeedback* feedback_at(TimeNs t_ns) const;
+  /// Whether the relay plays (or will play) plan p, by feedback fb (null: every plan but safe ones).
+  bool flown(const SentPlan& p, const AppliedFeedback* fb) const;
+  /// The input the vehicle flies at t_ns (the latest flown plan started at or before t_ns, else the
+  /// relay's reported input), or null if none is known; *step_end_ns: until when it holds.
+  const PlanStep* sent_input_at(TimeNs t_ns, TimeNs* step_end_ns, const AppliedFeedback* fb) const;
   void fill_references(const ReferencePreview& ref, TimeNs plan_start_ns, double yaw_rad, double* yaw_rate_cmd);
   void safe_plan(const char* reason);
-  void remember_plan();
+  void remember_plan(std::uint64_t seq);
 
   Params params_;
   ProblemData data_;
@@ -81,6 +118,10 @@ class Controller {
   int sent_count_ = 0;
   bool have_previous_ = false;
   TimeNs previous_start_ns_ = 0;
+  bool have_feedback_ = false;
+  AppliedFeedback feedback_;
+  std::atomic<std::uint64_t> steps_with_feedback_{0};
+  std::atomic<std::uint64_t> steps_without_feedback_{0};
 };
 
 }  // namespace edgefly::mpc

@@ -56,6 +56,8 @@ struct Params {
   // ---- delay compensation
   bool delay_compensation = true;  // predict the state forward by the loop delay before solving
   double max_delay_s = 0.3;        // larger measured delays are clamped (and the plan is still sent)
+  bool applied_feedback = true;    // predict with what the relay reports it flew (RelayStatus.applied*)
+  double feedback_max_age_s = 0.25;  // [s] older feedback (robot clock) is not used: the sent plans are
 
   // ---- solver options
   // riccati: "sqp" iterates to `tolerance` (at most max_iterations SQP iterations per sample);

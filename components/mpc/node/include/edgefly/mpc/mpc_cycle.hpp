@@ -20,6 +20,7 @@
 #include <edgefly/msg/LoopTiming.h>
 #include <edgefly/msg/MpcCommand.h>
 #include <edgefly/msg/MpcDiagnostics.h>
+#include <edgefly/msg/RelayStatus.h>
 #include <nav_msgs/msg/Odometry.h>
 #include <trajectory_msgs/msg/MultiDOFJointTrajectory.h>
 
@@ -70,6 +71,12 @@ class MpcCycle {
   void commit_reference(bool ok);
   /// The relay's timing of one command: its RTT feeds the delay estimate (other controllers' are ignored).
   void on_loop_timing(const edgefly::msg::LoopTiming& m);
+  /// The relay's status: what the vehicle flew (RelayStatus.applied*) becomes the controller's
+  /// feedback at the next take(). False (counted) if it does not convert (unknown state, non-finite input).
+  bool on_relay_status(const edgefly::msg::RelayStatus& m);
+  /// Relay status messages taken as feedback (newer than the one held), and refused (under the lock).
+  std::uint64_t feedback_taken() const { return feedback_taken_; }
+  std::uint64_t feedback_refused() const { return feedback_refused_; }
   /// A new odometry sample and a reference are there.
   bool ready() const { return odom_new_ && have_ref_; }
   /// Robot-clock stamp of the newest accepted odometry sample (the fleet's deadline order).
@@ -84,8 +91,8 @@ class MpcCycle {
   const SolveOutcome& solve();
   const edgefly::msg::MpcCommand& command_msg() const { return cmd_msg_; }
   const edgefly::msg::MpcDiagnostics& diagnostics_msg() const { return diag_msg_; }
-  std::uint64_t solves() const { return solves_; }
-  std::uint64_t safe_plans() const { return safe_plans_; }
+  std::uint64_t solves() const { return solves_.load(std::memory_order_relaxed); }  // any thread
+  std::uint64_t safe_plans() const { return safe_plans_.load(std::memory_order_relaxed); }
 
   // ---- health (under the lock) ----
   enum class Health { kWaiting, kSolving, kStuck };
@@ -115,6 +122,10 @@ class MpcCycle {
   bool have_ref_ = false;
   std::uint64_t ref_rejected_ = 0;
   LoopTimingSample timing_in_;       // scratch of on_loop_timing
+  RelayStatusSample status_in_;      // scratch of on_relay_status
+  AppliedFeedback feedback_;         // the newest relay feedback
+  bool have_feedback_ = false;
+  std::uint64_t feedback_taken_ = 0, feedback_refused_ = 0;
   TimeNs last_input_mono_ns_ = 0;
 
   // taken by take() for solve()
@@ -124,10 +135,12 @@ class MpcCycle {
   double work_delay_s_ = 0.0;
   OdomRejections work_rejected_;
   std::uint64_t work_ref_rejected_ = 0;
+  AppliedFeedback work_feedback_;
+  bool work_have_feedback_ = false;
 
   // solve side
   std::uint64_t seq_;
-  std::uint64_t solves_ = 0, safe_plans_ = 0;
+  std::atomic<std::uint64_t> solves_{0}, safe_plans_{0};  // read by the node's summary at shutdown
   std::atomic<TimeNs> last_solve_mono_ns_{0};  // read by health() from the HTTP thread
   OdomRejections diag_rejected_;               // the counters the last diagnostics carried
   std::uint64_t diag_ref_rejected_ = 0;
@@ -145,6 +158,9 @@ class MpcCycle {
   metrics::Histogram& m_solve_us_;
   metrics::Histogram& m_exec_ms_;
   metrics::Gauge& m_delay_s_;
+  metrics::Counter& m_feedback_;
+  metrics::Counter& m_feedback_rejected_;
+  metrics::Counter& m_steps_without_feedback_;
 };
 
 }  // namespace edgefly::mpc
