@@ -23,9 +23,10 @@ ARG CMAKE_BUILD_TYPE=RelWithDebInfo
 # 2 = the cores of the machines this is built on; raise on a bigger builder.
 ARG JOBS=2
 WORKDIR /src
-# Only what the build reads: edits to docs, helm or containers/ keep this layer cached.
+# Only what the build and its unit tests read (scripts/: make-pki and check-pki for
+# unit.common.check_pki): edits to docs, helm or containers/ keep this layer cached.
 COPY CMakeLists.txt ./
-COPY scripts/build ./scripts/build
+COPY scripts ./scripts
 COPY idl ./idl
 COPY components ./components
 COPY test ./test

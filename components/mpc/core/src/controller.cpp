@@ -270,8 +270,8 @@ const Result& Controller::step(const OdometrySample& odom, const ReferencePrevie
   data_.x0 = x;
   data_.model.set_yaw(yaw);
 
-  // 4. Input flown just before plan[0] (u_{-1} of the rate cost: no step at the switch from the
-  //    relay's own input), references, warm start.
+  // 4. Input flown just before plan[0] (u_{-1}: the rate cost weighs the step from what the vehicle
+  //    flies, the relay's own input after FALLBACK included), references, warm start.
   TimeNs unused = 0;
   const PlanStep* prev = sent_input_at(result_.plan_start_ns - s_to_ns(params_.dt_s), &unused, fb);
   data_.u_prev = prev ? InputVec(prev->thrust_mps2, prev->roll_rad, prev->pitch_rad) : data_.hover_input();
