@@ -2,7 +2,7 @@
 #include "mpc_fleet_node.hpp"
 
 #include "edgefly/common/clock.hpp"
-#include "edgefly/common/message_io.hpp"
+#include "edgefly/mpc/mpc_endpoints.hpp"
 #include "edgefly/fleet/ready_queue.hpp"
 #include "edgefly/fleet/series.hpp"
 #include "edgefly/mpc/mpc_cycle.hpp"
@@ -58,12 +58,7 @@ struct MpcFleetNode::Impl {
     std::array<std::uint64_t, 3> status_counts{};
     Series solve_us, exec_ms, queue_ms;
 
-    std::unique_ptr<dds::MpcCommandWriter> cmd_writer;
-    std::unique_ptr<dds::MpcDiagnosticsWriter> diag_writer;
-    std::unique_ptr<dds::OdometryReader> odom_reader;
-    std::unique_ptr<dds::ReferenceReader> ref_reader;
-    std::unique_ptr<dds::LoopTimingReader> timing_reader;
-    std::unique_ptr<dds::RelayStatusReader> status_reader;  // what the vehicle flew (delay prediction)
+    mpc::MpcEndpoints io;
 
     Slot(const VehicleSlot& w, int i, const MpcFleetConfig& c, metrics::Registry& registry, std::size_t cap)
         : where(w),
@@ -102,32 +97,28 @@ struct MpcFleetNode::Impl {
     for (auto& sp : slots) {
       Slot& s = *sp;
       const std::string& ns = s.where.ns;
-      s.cmd_writer = std::make_unique<dds::MpcCommandWriter>(p, dds::topic_name(ns, "mpc/command"), dds::Qos::command());
+      s.io.cmd_writer = std::make_unique<dds::MpcCommandWriter>(p, dds::topic_name(ns, "mpc/command"), dds::Qos::command());
       if (config.diagnostics)
-        s.diag_writer =
+        s.io.diag_writer =
             std::make_unique<dds::MpcDiagnosticsWriter>(p, dds::topic_name(ns, "mpc/diagnostics"), dds::Qos::stream(10));
-      s.odom_reader = std::make_unique<dds::OdometryReader>(
+      s.io.odom_reader = std::make_unique<dds::OdometryReader>(
           p, dds::topic_name(ns, "odometry"), dds::Qos::state(),
           [this, &s](const nav_msgs::msg::Odometry& m, const dds::SampleMeta&) { on_odometry(s, m); });
-      s.ref_reader = std::make_unique<dds::ReferenceReader>(
+      s.io.ref_reader = std::make_unique<dds::ReferenceReader>(
           p, dds::topic_name(ns, "reference"), dds::Qos::state(),
           [this, &s](const trajectory_msgs::msg::MultiDOFJointTrajectory& m, const dds::SampleMeta&) { on_reference(s, m); });
-      s.timing_reader = std::make_unique<dds::LoopTimingReader>(
+      s.io.timing_reader = std::make_unique<dds::LoopTimingReader>(
           p, dds::topic_name(ns, "relay/loop_timing"), dds::Qos::timing_feedback(),
           [&s](const edgefly::msg::LoopTiming& m, const dds::SampleMeta&) {
             std::lock_guard<std::mutex> lock(s.mutex);
             s.cycle.on_loop_timing(m);
           });
-      try {  // optional, as in edgefly-mpc: an older PKI may not grant it
-        s.status_reader = std::make_unique<dds::RelayStatusReader>(
-            p, dds::topic_name(ns, "relay/status"), dds::Qos::status(),
-            [&s](const edgefly::msg::RelayStatus& m, const dds::SampleMeta&) {
-              std::lock_guard<std::mutex> lock(s.mutex);
-              s.cycle.on_relay_status(m);  // a refusal is counted in /metrics
-            });
-      } catch (const std::runtime_error& e) {
-        warn(std::string(e.what()) + ": predicting without the relay's applied-input feedback (re-run scripts/make-pki)");
-      }
+      if (auto why = s.io.read_relay_status(p, dds::topic_name(ns, "relay/status"),
+                                            [&s](const edgefly::msg::RelayStatus& m, const dds::SampleMeta&) {
+                                              std::lock_guard<std::mutex> lock(s.mutex);
+                                              s.cycle.on_relay_status(m);  // a refusal is counted in /metrics
+                                            }))
+        warn(*why);
     }
   }
 
@@ -173,8 +164,8 @@ struct MpcFleetNode::Impl {
     }
     if (due) {
       const mpc::SolveOutcome& out = s.cycle.solve();
-      s.cmd_writer->write(s.cycle.command_msg());
-      if (out.diagnostics && s.diag_writer) s.diag_writer->write(s.cycle.diagnostics_msg());
+      s.io.cmd_writer->write(s.cycle.command_msg());
+      if (out.diagnostics && s.io.diag_writer) s.io.diag_writer->write(s.cycle.diagnostics_msg());
       const mpc::Result& res = *out.result;
       const TimeNs solved_mono = now_mono_ns();
       if (s.first_solve_mono_ns == 0) s.first_solve_mono_ns = solved_mono;
@@ -241,10 +232,7 @@ struct MpcFleetNode::Impl {
     for (auto& t : threads) t.join();
     // Readers first: no listener may run into a slot while it is torn down.
     for (auto& s : slots) {
-      s->odom_reader.reset();
-      s->ref_reader.reset();
-      s->timing_reader.reset();
-      s->status_reader.reset();
+      s->io.reset_readers();
     }
     report();
   }

@@ -4,7 +4,7 @@
 #include "mpc_node.hpp"
 
 #include "edgefly/common/clock.hpp"
-#include "edgefly/common/message_io.hpp"
+#include "edgefly/mpc/mpc_endpoints.hpp"
 #include "edgefly/mpc/mpc_cycle.hpp"
 
 #include <condition_variable>
@@ -52,12 +52,7 @@ struct MpcNode::Impl {
   metrics::Gauge& m_cmd_readers;
   app::RateLimitedLog warn_log{1.0};
 
-  std::unique_ptr<dds::MpcCommandWriter> cmd_writer;
-  std::unique_ptr<dds::MpcDiagnosticsWriter> diag_writer;
-  std::unique_ptr<dds::OdometryReader> odom_reader;
-  std::unique_ptr<dds::ReferenceReader> ref_reader;
-  std::unique_ptr<dds::LoopTimingReader> timing_reader;
-  std::unique_ptr<dds::RelayStatusReader> status_reader;  // what the vehicle flew (delay prediction)
+  MpcEndpoints io;  // destroyed first: no listener runs into the members above
 
   Impl(app::Context& c, const NodeConfig& cfg)
       : ctx(c),
@@ -72,7 +67,7 @@ struct MpcNode::Impl {
       cq.liveliness_lease_s = config.liveliness_lease_s;
     }
     // A standby replica is only a standby once the relay has matched it: say when that changes.
-    cmd_writer = std::make_unique<dds::MpcCommandWriter>(p, ctx.topic("mpc/command"), cq, [this](int matched, int was) {
+    io.cmd_writer = std::make_unique<dds::MpcCommandWriter>(p, ctx.topic("mpc/command"), cq, [this](int matched, int was) {
       m_cmd_readers.set(matched);
       ctx.log().info("{} command reader(s) matched on {} (was {})", matched, ctx.topic("mpc/command"), was);
     });
@@ -81,35 +76,29 @@ struct MpcNode::Impl {
                "controller=\"" + config.controller_id + "\",ownership=\"" +
                    (config.exclusive_ownership ? "exclusive" : "shared") + "\"")
         .set(config.exclusive_ownership ? config.ownership_strength : 0);
-    diag_writer = std::make_unique<dds::MpcDiagnosticsWriter>(p, ctx.topic("mpc/diagnostics"), dds::Qos::stream(10));
-    odom_reader = std::make_unique<dds::OdometryReader>(p, ctx.topic("odometry"), dds::Qos::state(),
+    io.diag_writer = std::make_unique<dds::MpcDiagnosticsWriter>(p, ctx.topic("mpc/diagnostics"), dds::Qos::stream(10));
+    io.odom_reader = std::make_unique<dds::OdometryReader>(p, ctx.topic("odometry"), dds::Qos::state(),
                                                         [this](const nav_msgs::msg::Odometry& m, const dds::SampleMeta&) {
                                                           on_odometry(m);
                                                           if (config.solve_in_receive_thread) solve_if_due();
                                                         });
-    ref_reader = std::make_unique<dds::ReferenceReader>(
+    io.ref_reader = std::make_unique<dds::ReferenceReader>(
         p, ctx.topic("reference"), dds::Qos::state(),
         [this](const trajectory_msgs::msg::MultiDOFJointTrajectory& m, const dds::SampleMeta&) { on_reference(m); });
-    timing_reader = std::make_unique<dds::LoopTimingReader>(
+    io.timing_reader = std::make_unique<dds::LoopTimingReader>(
         p, ctx.topic("relay/loop_timing"), dds::Qos::timing_feedback(),
         [this](const edgefly::msg::LoopTiming& m, const dds::SampleMeta&) {
           std::lock_guard<std::mutex> lock(mutex);
           cycle.on_loop_timing(m);
         });
-    // What the vehicle flew. Optional: a PKI made before this reader existed may not grant it, and
-    // the loop then flies as before, predicting with every plan sent.
-    try {
-      status_reader = std::make_unique<dds::RelayStatusReader>(
-          p, ctx.topic("relay/status"), dds::Qos::status(),
-          [this](const edgefly::msg::RelayStatus& m, const dds::SampleMeta&) {
-            std::lock_guard<std::mutex> lock(mutex);
-            if (!cycle.on_relay_status(m))
-              warn_log.warn(ctx.log(), "relay status refused: state {} or a non-finite applied input", m.state());
-          });
-    } catch (const std::runtime_error& e) {
-      ctx.log().warn("{}: predicting without the relay's applied-input feedback (with DDS Security, re-run "
-                     "scripts/make-pki: the mpc role subscribes rt/*/relay/status)", e.what());
-    }
+    if (auto why = io.read_relay_status(p, ctx.topic("relay/status"),
+                                        [this](const edgefly::msg::RelayStatus& m, const dds::SampleMeta&) {
+                                          std::lock_guard<std::mutex> lock(mutex);
+                                          if (!cycle.on_relay_status(m))
+                                            warn_log.warn(ctx.log(), "relay status refused: state {} or a "
+                                                          "non-finite applied input", m.state());
+                                        }))
+      ctx.log().warn("{}", *why);
   }
 
   void on_odometry(const nav_msgs::msg::Odometry& m) {
@@ -156,8 +145,8 @@ struct MpcNode::Impl {
       announced = true;
     }
     const SolveOutcome& out = cycle.solve();
-    cmd_writer->write(cycle.command_msg());
-    if (out.diagnostics) diag_writer->write(cycle.diagnostics_msg());
+    io.cmd_writer->write(cycle.command_msg());
+    if (out.diagnostics) io.diag_writer->write(cycle.diagnostics_msg());
     if (out.result->status == Status::kSafePlan)
       warn_log.warn(ctx.log(), "solver: safe plan published ({})", out.result->safe_plan_reason);
   }
