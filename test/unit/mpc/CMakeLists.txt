@@ -22,7 +22,7 @@ edgefly_add_alloc_test(edgefly_mpc_cycle_tests SOURCES test_mpc_cycle.cpp
 # the control.
 if(TARGET edgefly::relay_cycle)  # command_relay is part of this build
   add_executable(edgefly_mpc_feedback_tests test_applied_feedback.cpp)
-  target_link_libraries(edgefly_mpc_feedback_tests PRIVATE edgefly::mpc_cycle edgefly::relay_cycle GTest::gtest_main
+  target_link_libraries(edgefly_mpc_feedback_tests PRIVATE edgefly::mpc_cycle edgefly::relay_cycle edgefly::stats GTest::gtest_main
     edgefly_warnings)
   gtest_discover_tests(edgefly_mpc_feedback_tests PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" LABELS unit
     DISCOVERY_TIMEOUT 30)

@@ -18,13 +18,14 @@
 #include <edgefly/command_relay/relay_cycle.hpp>
 #include <edgefly/common/clock.hpp>
 #include <edgefly/common/convert.hpp>
+#include <edgefly/common/stats.hpp>
 #include <edgefly/mpc/mpc_cycle.hpp>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <deque>
 #include <map>
 #include <vector>
@@ -42,15 +43,9 @@ struct Flight {
   double x0_attitude_error_rad = NAN;     // roll and pitch, the larger
   double switch_step_rad = NAN;           // |played roll/pitch at the first NOMINAL tick - the tick before|
   double nominal_step_p99_rad = NAN;      // tick-to-tick change in NOMINAL before the outage (the scale)
-  std::uint64_t feedback_taken = 0;       // relay status messages the MPC took (its metric)
+  std::uint64_t feedback_taken = 0;       // relay status messages the MPC took as feedback
   std::uint64_t steps_with_feedback = 0;  // solves that predicted with it
 };
-
-/// The value of one series in a Prometheus text rendering (-1 if absent; not its # HELP line).
-double metric(const std::string& text, const std::string& series) {
-  const auto at = text.find("\n" + series + " ");
-  return at == std::string::npos ? -1.0 : std::stod(text.substr(at + series.size() + 2));
-}
 
 /// tilt_rate_rad_s: the relay's roll/pitch rate limit (NaN: the shipped default).
 Flight fly(bool feedback, double tilt_rate_rad_s = NAN) {
@@ -132,10 +127,6 @@ Flight fly(bool feedback, double tilt_rate_rad_s = NAN) {
     }
     if (state == RelayState::kNominal && t > t0 + 2000 * kMs && t < outage_from)
       steps.push_back(std::max(std::fabs(out.roll_rad - prev_roll), std::fabs(out.pitch_rad - prev_pitch)));
-    if (std::getenv("EDGEFLY_TEST_TRACE") && t >= outage_from - 100 * kMs && t <= outage_to + 200 * kMs)
-      std::printf("t %+.3f %-8s roll %+.4f pitch %+.4f thrust %.3f  plant roll %+.4f pitch %+.4f v %+.3f %+.3f\n",
-                  ns_to_s(t - outage_from), to_string(state), out.roll_rad, out.pitch_rad, out.thrust_n / rp.vehicle.mass_kg,
-                  plant.x[kRoll], plant.x[kPitch], plant.x[kVx], plant.x[kVy]);
     prev_roll = out.roll_rad;
     prev_pitch = out.pitch_rad;
     if (tick % 5 == 0) {  // the status at 20 Hz, as status_rate_hz ships
@@ -166,9 +157,8 @@ Flight fly(bool feedback, double tilt_rate_rad_s = NAN) {
     PlanStep u_applied{out.thrust_n / rp.vehicle.mass_kg, out.roll_rad, out.pitch_rad, out.yaw_rate_rad_s};
     plant.apply(u_applied, p.dt_s);
   }
-  std::sort(steps.begin(), steps.end());
-  if (!steps.empty()) f.nominal_step_p99_rad = steps[static_cast<std::size_t>(0.99 * (steps.size() - 1))];
-  f.feedback_taken = static_cast<std::uint64_t>(metric(registry.render(), "edgefly_mpc_relay_feedback_total"));
+  f.nominal_step_p99_rad = stats::percentile(steps, 0.99);  // NaN over no sample
+  f.feedback_taken = mpc.feedback_taken();
   f.steps_with_feedback = mpc.controller().steps_with_feedback();
   return f;
 }
