@@ -14,7 +14,7 @@ foreach(dir IN ITEMS unit integration system fuzz sanitize)
 endforeach()
 
 # The rule that tells a host stall from a fault (test/tools/stalls.py) and check_run.py's verdicts,
-# on fake monitor files and run folders: plain Python, no processes.
-add_test(NAME unit.tools.stalls COMMAND ${Python3_EXECUTABLE} -m unittest -v test_stalls test_check_run test_verdicts
+# on fake monitor files and run folders, and scripts/report's split lines: plain Python, no processes.
+add_test(NAME unit.tools.stalls COMMAND ${Python3_EXECUTABLE} -m unittest -v test_stalls test_check_run test_verdicts test_report
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tools/tests)
 set_tests_properties(unit.tools.stalls PROPERTIES LABELS unit TIMEOUT 120)

@@ -14,6 +14,14 @@ vars:
   RELAY_EXTRA: "playback=timed"     # one more --set for the relay, e.g. playback=on_arrival
   MPC_EXTRA: "delay.compensation=true"
   DDS_PROFILE: udp-only.xml         # or profiles.xml (shared memory + UDPv4), as loopback.launch.yaml
+  # Two hosts, two clocks (issue 16), as in netns.launch.yaml: the robot side's wall clock from
+  # build/lib/libedgefly-clock-shim.so (CLOCK_REALTIME only). ROBOT_PRELOAD empty: the real clock.
+  # With a ROBOT_BOOT_ID of its own the relay sees another host and estimates the T_ttre/T_tter split.
+  ROBOT_PRELOAD: ""
+  CLOCK_OFFSET_S: "0"
+  CLOCK_DRIFT_PPM: "0"
+  CLOCK_ANCHOR_NS: ""
+  ROBOT_BOOT_ID: ""
 env:
   FASTRTPS_DEFAULT_PROFILES_FILE: "${LAUNCH_DIR}/../dds/${DDS_PROFILE}"
 processes:
@@ -22,21 +30,29 @@ processes:
               --set, "output_json=${RUN_DIR}/link_emulator.json"]
     ready: {http: "http://127.0.0.1:9106/healthz"}
   - name: vehicle
+    env: {LD_PRELOAD: "${ROBOT_PRELOAD}", EDGEFLY_CLOCK_OFFSET_S: "${CLOCK_OFFSET_S}", EDGEFLY_CLOCK_DRIFT_PPM: "${CLOCK_DRIFT_PPM}",
+          EDGEFLY_CLOCK_ANCHOR_NS: "${CLOCK_ANCHOR_NS}", EDGEFLY_CLOCK_BOOT_ID: "${ROBOT_BOOT_ID}"}
     command: [edgefly-state-publisher, --config, "${CFG}/state_publisher.yaml", --config, "${PROFILE_CFG}/state_publisher.yaml", --set, dds.discovery=simple, --domain-id, "0"]
     ready: {http: "http://127.0.0.1:9101/healthz"}
   - name: mpc
     command: [edgefly-mpc, --config, "${CFG}/mpc.yaml", --config, "${PROFILE_CFG}/mpc.yaml", --set, dds.discovery=simple, --domain-id, "1", --set, "${MPC_EXTRA}"]
     ready: {http: "http://127.0.0.1:9103/healthz"}
   - name: relay
+    env: {LD_PRELOAD: "${ROBOT_PRELOAD}", EDGEFLY_CLOCK_OFFSET_S: "${CLOCK_OFFSET_S}", EDGEFLY_CLOCK_DRIFT_PPM: "${CLOCK_DRIFT_PPM}",
+          EDGEFLY_CLOCK_ANCHOR_NS: "${CLOCK_ANCHOR_NS}", EDGEFLY_CLOCK_BOOT_ID: "${ROBOT_BOOT_ID}"}
     command: [edgefly-command-relay, --config, "${CFG}/command_relay.yaml", --config, "${PROFILE_CFG}/command_relay.yaml", --set, "${RELAY_EXTRA}", --set, dds.discovery=simple, --domain-id, "0"]
     ready: {http: "http://127.0.0.1:9104/healthz"}
   - name: recorder
+    env: {LD_PRELOAD: "${ROBOT_PRELOAD}", EDGEFLY_CLOCK_OFFSET_S: "${CLOCK_OFFSET_S}", EDGEFLY_CLOCK_DRIFT_PPM: "${CLOCK_DRIFT_PPM}",
+          EDGEFLY_CLOCK_ANCHOR_NS: "${CLOCK_ANCHOR_NS}", EDGEFLY_CLOCK_BOOT_ID: "${ROBOT_BOOT_ID}"}
     command: [edgefly-recorder, --config, "${CFG}/recorder.yaml", --config, "${PROFILE_CFG}/recorder.yaml", --set, dds.discovery=simple, --domain-id, "0",
               --set, "output_dir=${RUN_DIR}", --duration, "${DURATION}"]
     after: [link, vehicle, mpc, relay]
     ready: {http: "http://127.0.0.1:9105/healthz"}
     role: primary
   - name: reference
+    env: {LD_PRELOAD: "${ROBOT_PRELOAD}", EDGEFLY_CLOCK_OFFSET_S: "${CLOCK_OFFSET_S}", EDGEFLY_CLOCK_DRIFT_PPM: "${CLOCK_DRIFT_PPM}",
+          EDGEFLY_CLOCK_ANCHOR_NS: "${CLOCK_ANCHOR_NS}", EDGEFLY_CLOCK_BOOT_ID: "${ROBOT_BOOT_ID}"}
     command: [edgefly-reference-generator, --config, "${CFG}/reference_generator.yaml", --config, "${PROFILE_CFG}/reference_generator.yaml", --set, dds.discovery=simple,
               --domain-id, "0", --set, "type=${TRAJECTORY}"]
     after: [recorder]
