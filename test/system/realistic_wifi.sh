@@ -3,8 +3,8 @@
 # 3 m/s wind with 1 m/s gusts, the 5 s circle at 15-21 degrees of tilt) over the emulated WiFi of
 # that profile (heavy-tailed jitter, loss bursts, random outages), delay compensation on. Asserts
 # bounded tracking on the true state and a complete timing chain. The bounds come from the
-# tolerance sweep's realistic-WiFi point (docs/results.md, "Tolerance sweep"): the largest RMS and
-# max error of its compensated flights, with the margin stated below.
+# tolerance sweep's realistic-WiFi point (docs/results.md, "Tolerance sweep (default size)"): the
+# largest RMS and max error of its compensated flights, with the margin stated below.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 bin="${EDGEFLY_BIN:-$root/build/bin}"
@@ -12,11 +12,13 @@ cd "$root"
 export PATH="$bin:$PATH"
 export EDGEFLY_DDS_INTERFACES="${EDGEFLY_DDS_INTERFACES-127.0.0.1}"
 run="st-realistic-wifi-$$"
-# Sweep (scripts/bench-tolerance --quick --seeds 2: 2 seeds x 14 s, realistic WiFi, edge-comp; runs
-# kept in docs/figures/tolerance-quick): RMS 0.102 / 0.168 m, max 0.145 / 0.244 m. Bounds: the worst
-# seed x 1.5 (the two seeds differ by 1.6x: flown while the machine compiled, load average ~20).
-rms_max=0.25           # = 0.168 x 1.5
-max_error_max=0.37     # = 0.244 x 1.5
+# The realistic-WiFi point, compensated, on the profile's RTI (2026-12-25, quiet machine, 15 s each):
+# the default sweep (scripts/bench-tolerance, 2 seeds, docs/figures/tolerance) RMS 0.092-0.101 m, max
+# 0.117-0.120 m; the RTI A/B flights (3 seeds, docs/figures/rti-over-dds-20261225) RMS 0.084-0.098 m,
+# max 0.104-0.125 m. Bounds: the worst of the five x 1.5, rounded up (this flight is 20 s, so it meets
+# more of the link's outages, and CI's machine is not the one measured).
+rms_max=0.16           # >= 0.101 x 1.5
+max_error_max=0.19     # >= 0.125 x 1.5
 timeout 150 edgefly-launch bringup/launch/wifi.launch.yaml --color never --var PROFILE=realistic \
   --var TRAJECTORY=circle --var DURATION=20 --var RUN_NAME="$run"
 # The relay may COAST through an outage of the link (they are part of the profile); it must not need

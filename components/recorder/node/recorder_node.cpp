@@ -39,6 +39,10 @@ void RecorderConfig::bind(params::Table& t) {
   t.add("exclusive_ownership", &exclusive_ownership,
         "read mpc/command with EXCLUSIVE ownership, as the relay does under hot standby (then command.csv holds the "
         "played replica's commands; a SHARED reader matches no EXCLUSIVE writer)");
+  t.add("command_deadline_s", &command_deadline_s,
+        "with exclusive_ownership: DEADLINE of the command reader, as the relay's command_deadline_s. Without one "
+        "ownership never passes on: after the primary dies the recording would hold no more commands",
+        0.005, 1.0);
   t.add("odometry_topic", &odometry_topic,
         "the odometry odometry.csv holds and the tracking error is scored on: odometry (what the controllers see), "
         "or ground_truth/odometry (the simulator's exact state, published beside a noisy estimate)");
@@ -237,6 +241,9 @@ struct RecorderNode::Impl {
     edge_stream.reliable = false;
     dds::Qos cmd_qos = edge_stream;
     cmd_qos.exclusive_ownership = config.exclusive_ownership;
+    // Fast DDS passes ownership on when the owner misses the reader's DEADLINE (or its liveliness
+    // ends): a reader without one stayed on a killed primary and recorded no command of the standby.
+    if (config.exclusive_ownership) cmd_qos.deadline_s = config.command_deadline_s;
     cmd_reader = subscribe<edgefly::msg::MpcCommand, edgefly::msg::MpcCommandPubSubType>(
         "mpc/command", cmd_qos, [this](const edgefly::msg::MpcCommand& m, const dds::SampleMeta&) {
           const bool has = !m.plan().empty();

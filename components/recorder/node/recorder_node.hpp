@@ -25,6 +25,7 @@ struct RecorderConfig {
   std::string cpu_cgroups;             // comma-separated name=/sys/fs/cgroup/... folders to sample
   double wait_for_data_s = 30.0;       // give up (exit 1) if no odometry arrives within this
   bool exclusive_ownership = false;  // read mpc/command as the relay does under hot standby
+  double command_deadline_s = 0.02;  // with exclusive_ownership: the reader's DEADLINE, as the relay's
   std::string odometry_topic = "odometry";  // recorded and scored; ground_truth/odometry: the exact state
   McapConfig mcap;                     // flight.mcap beside the CSVs
   void bind(params::Table& t);

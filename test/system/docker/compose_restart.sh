@@ -83,6 +83,11 @@ if [ "$standby" = 1 ]; then
     echo "ok   the standby was played: relay.active_controllers $(j relay.active_controllers)"
   else echo "FAIL the standby was never played: relay.active_controllers $(j relay.active_controllers)"; CHECK_FAILED=1; fi
   check RestartCount "$(docker inspect -f '{{.RestartCount}}' "$mpc")" '>=' 1
+  # The recorder reads mpc/command as the relay does (EXCLUSIVE, with a DEADLINE): its command.csv
+  # follows the failover. Without the deadline it stayed on the killed primary and recorded no
+  # command of the standby. The primary's rows are the positive control of the same reader.
+  check "command.csv rows of the primary (mpc-a)" "$(grep -c ',mpc-a,' "$run_dir/command.csv" || true)" '>=' 100
+  check "command.csv rows of the standby (mpc-standby)" "$(grep -c ',mpc-standby,' "$run_dir/command.csv" || true)" '>=' 20
   finish "hot-standby failover not as required"
 fi
 # The relay bridged the outage (COAST or FALLBACK after the kill), kept the vehicle within 1 m, and
