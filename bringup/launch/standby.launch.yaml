@@ -61,7 +61,9 @@ processes:
     after: [discovery0, discovery1]
     ready: {http: "http://127.0.0.1:${RELAY_PORT}/healthz"}
   - name: recorder
-    command: [edgefly-recorder, --metrics-port, "${RECORDER_PORT}", --config, "${CFG}/recorder.yaml", --set, "output_dir=${RUN_DIR}", --duration, "${DURATION}"]
+    # EXCLUSIVE as the relay (a SHARED reader matches no EXCLUSIVE writer: command.csv would stay empty).
+    command: [edgefly-recorder, --metrics-port, "${RECORDER_PORT}", --config, "${CFG}/recorder.yaml", --set, "output_dir=${RUN_DIR}",
+              --set, exclusive_ownership=true, --duration, "${DURATION}"]
     after: [vehicle, mpc-a, mpc-b, relay]
     ready: {http: "http://127.0.0.1:${RECORDER_PORT}/healthz"}
     role: primary
