@@ -254,7 +254,8 @@ def main():
             sys.exit(f"bench-tolerance: --points: no point {', '.join(unknown)} at this size (points: {', '.join(pts)})")
         pts = {k: p for k, p in pts.items() if k in keep_keys}
         axes = {ax: [(x, k) for x, k in v if k in pts] for ax, v in axes.items()}
-        figures = a.figures  # a subset is not the default-size sweep: keep it only where asked
+    if a.points or a.mpc:
+        figures = a.figures  # a subset or another MPC is not the default-size sweep: keep it only where asked
     mpc_overlay = dotted(a.mpc)
     bench = "tolerance-" + time.strftime("%Y%m%d-%H%M%S")
     out_dir = os.path.join(ROOT, "runs", bench)
