@@ -43,6 +43,22 @@ class SplitLines(unittest.TestCase):
         self.assertIn("T_tter median 15.80 ms vs the link's command delay 17.40 ms (-1.60)", lines[1])
         self.assertIn("half the link's asymmetry 1.55 ms", lines[1])
 
+    def test_the_estimated_offset_is_read_from_the_100th_command_on(self):
+        run = run_folder(16.4, 15.8, "estimated, assumes a symmetric link")
+        with open(os.path.join(run, "loop_timing.csv"), "w") as f:
+            f.write("t_s,clock_offset_ms,offset_exact\n")
+            for i in range(100):  # the filter's first window: off, and not read
+                f.write(f"{i * 0.01},-4990.0,0\n")
+            for i, v in enumerate([-5001.0, -5002.0, -5000.0, float("nan")]):
+                f.write(f"{1 + i * 0.01},{v},0\n")
+        line = report.split_lines([run], ["wifi-2clocks"])[0]
+        self.assertIn("estimated clock offset median -5001.00 ms (-5002.00 .. -5000.00, 3 commands from the 100th)", line)
+        # An exact split (one clock) has no estimate to report: the same rows marked exact give none.
+        exact = run_folder(14.6, 17.6, "exact (one clock)")
+        with open(os.path.join(exact, "loop_timing.csv"), "w") as f:
+            f.write("t_s,clock_offset_ms,offset_exact\n" + "".join(f"{i * 0.01},0,1\n" for i in range(200)))
+        self.assertNotIn("estimated clock offset", report.split_lines([exact], ["wifi"])[0])
+
     def test_a_run_without_the_emulator_gives_no_line(self):
         # The positive control is the test above: the same call with a link file gives a line.
         self.assertEqual(report.split_lines([run_folder(0.1, 0.1, "exact (one clock)", link=None)], ["loopback"]), [])
