@@ -38,30 +38,27 @@ processes:
     ready: {delay_s: 0.5}
   - name: vehicle
     netns: ${NS_ROBOT}
-    env: {LD_PRELOAD: "${ROBOT_PRELOAD}", EDGEFLY_CLOCK_OFFSET_S: "${CLOCK_OFFSET_S}", EDGEFLY_CLOCK_DRIFT_PPM: "${CLOCK_DRIFT_PPM}",
+    env: &robot_clock {LD_PRELOAD: "${ROBOT_PRELOAD}", EDGEFLY_CLOCK_OFFSET_S: "${CLOCK_OFFSET_S}", EDGEFLY_CLOCK_DRIFT_PPM: "${CLOCK_DRIFT_PPM}",
           EDGEFLY_CLOCK_ANCHOR_NS: "${CLOCK_ANCHOR_NS}", EDGEFLY_CLOCK_BOOT_ID: "${ROBOT_BOOT_ID}"}
     command: [edgefly-state-publisher, --config, "${CFG}/state_publisher.yaml", --config, "${PROFILE_CFG}/state_publisher.yaml"]
     after: [discovery]
     ready: {delay_s: 0.5}
   - name: relay
     netns: ${NS_ROBOT}
-    env: {LD_PRELOAD: "${ROBOT_PRELOAD}", EDGEFLY_CLOCK_OFFSET_S: "${CLOCK_OFFSET_S}", EDGEFLY_CLOCK_DRIFT_PPM: "${CLOCK_DRIFT_PPM}",
-          EDGEFLY_CLOCK_ANCHOR_NS: "${CLOCK_ANCHOR_NS}", EDGEFLY_CLOCK_BOOT_ID: "${ROBOT_BOOT_ID}"}
+    env: *robot_clock
     command: [edgefly-command-relay, --config, "${CFG}/command_relay.yaml", --config, "${PROFILE_CFG}/command_relay.yaml", --set, "${RELAY_EXTRA}"]
     after: [discovery]
     ready: {delay_s: 0.5}
   - name: recorder
     netns: ${NS_ROBOT}
-    env: {LD_PRELOAD: "${ROBOT_PRELOAD}", EDGEFLY_CLOCK_OFFSET_S: "${CLOCK_OFFSET_S}", EDGEFLY_CLOCK_DRIFT_PPM: "${CLOCK_DRIFT_PPM}",
-          EDGEFLY_CLOCK_ANCHOR_NS: "${CLOCK_ANCHOR_NS}", EDGEFLY_CLOCK_BOOT_ID: "${ROBOT_BOOT_ID}"}
+    env: *robot_clock
     command: [edgefly-recorder, --config, "${CFG}/recorder.yaml", --config, "${PROFILE_CFG}/recorder.yaml", --set, "output_dir=${RUN_DIR}", --duration, "${DURATION}"]
     after: [vehicle, mpc, relay]
     ready: {delay_s: 0.5}
     role: primary
   - name: reference
     netns: ${NS_ROBOT}
-    env: {LD_PRELOAD: "${ROBOT_PRELOAD}", EDGEFLY_CLOCK_OFFSET_S: "${CLOCK_OFFSET_S}", EDGEFLY_CLOCK_DRIFT_PPM: "${CLOCK_DRIFT_PPM}",
-          EDGEFLY_CLOCK_ANCHOR_NS: "${CLOCK_ANCHOR_NS}", EDGEFLY_CLOCK_BOOT_ID: "${ROBOT_BOOT_ID}"}
+    env: *robot_clock
     command: [edgefly-reference-generator, --config, "${CFG}/reference_generator.yaml", --config, "${PROFILE_CFG}/reference_generator.yaml", --set, "type=${TRAJECTORY}"]
     after: [recorder]
     ready: {delay_s: 0.3}

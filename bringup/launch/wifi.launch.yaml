@@ -21,7 +21,7 @@ vars:
   CLOCK_OFFSET_S: "0"
   CLOCK_DRIFT_PPM: "0"
   CLOCK_ANCHOR_NS: ""
-  ROBOT_BOOT_ID: ""
+  ROBOT_BOOT_ID: ""                # the robot-side env below is one YAML anchor (&robot_clock), reused by each process
 env:
   FASTRTPS_DEFAULT_PROFILES_FILE: "${LAUNCH_DIR}/../dds/${DDS_PROFILE}"
 processes:
@@ -30,7 +30,7 @@ processes:
               --set, "output_json=${RUN_DIR}/link_emulator.json"]
     ready: {http: "http://127.0.0.1:9106/healthz"}
   - name: vehicle
-    env: {LD_PRELOAD: "${ROBOT_PRELOAD}", EDGEFLY_CLOCK_OFFSET_S: "${CLOCK_OFFSET_S}", EDGEFLY_CLOCK_DRIFT_PPM: "${CLOCK_DRIFT_PPM}",
+    env: &robot_clock {LD_PRELOAD: "${ROBOT_PRELOAD}", EDGEFLY_CLOCK_OFFSET_S: "${CLOCK_OFFSET_S}", EDGEFLY_CLOCK_DRIFT_PPM: "${CLOCK_DRIFT_PPM}",
           EDGEFLY_CLOCK_ANCHOR_NS: "${CLOCK_ANCHOR_NS}", EDGEFLY_CLOCK_BOOT_ID: "${ROBOT_BOOT_ID}"}
     command: [edgefly-state-publisher, --config, "${CFG}/state_publisher.yaml", --config, "${PROFILE_CFG}/state_publisher.yaml", --set, dds.discovery=simple, --domain-id, "0"]
     ready: {http: "http://127.0.0.1:9101/healthz"}
@@ -38,21 +38,18 @@ processes:
     command: [edgefly-mpc, --config, "${CFG}/mpc.yaml", --config, "${PROFILE_CFG}/mpc.yaml", --set, dds.discovery=simple, --domain-id, "1", --set, "${MPC_EXTRA}"]
     ready: {http: "http://127.0.0.1:9103/healthz"}
   - name: relay
-    env: {LD_PRELOAD: "${ROBOT_PRELOAD}", EDGEFLY_CLOCK_OFFSET_S: "${CLOCK_OFFSET_S}", EDGEFLY_CLOCK_DRIFT_PPM: "${CLOCK_DRIFT_PPM}",
-          EDGEFLY_CLOCK_ANCHOR_NS: "${CLOCK_ANCHOR_NS}", EDGEFLY_CLOCK_BOOT_ID: "${ROBOT_BOOT_ID}"}
+    env: *robot_clock
     command: [edgefly-command-relay, --config, "${CFG}/command_relay.yaml", --config, "${PROFILE_CFG}/command_relay.yaml", --set, "${RELAY_EXTRA}", --set, dds.discovery=simple, --domain-id, "0"]
     ready: {http: "http://127.0.0.1:9104/healthz"}
   - name: recorder
-    env: {LD_PRELOAD: "${ROBOT_PRELOAD}", EDGEFLY_CLOCK_OFFSET_S: "${CLOCK_OFFSET_S}", EDGEFLY_CLOCK_DRIFT_PPM: "${CLOCK_DRIFT_PPM}",
-          EDGEFLY_CLOCK_ANCHOR_NS: "${CLOCK_ANCHOR_NS}", EDGEFLY_CLOCK_BOOT_ID: "${ROBOT_BOOT_ID}"}
+    env: *robot_clock
     command: [edgefly-recorder, --config, "${CFG}/recorder.yaml", --config, "${PROFILE_CFG}/recorder.yaml", --set, dds.discovery=simple, --domain-id, "0",
               --set, "output_dir=${RUN_DIR}", --duration, "${DURATION}"]
     after: [link, vehicle, mpc, relay]
     ready: {http: "http://127.0.0.1:9105/healthz"}
     role: primary
   - name: reference
-    env: {LD_PRELOAD: "${ROBOT_PRELOAD}", EDGEFLY_CLOCK_OFFSET_S: "${CLOCK_OFFSET_S}", EDGEFLY_CLOCK_DRIFT_PPM: "${CLOCK_DRIFT_PPM}",
-          EDGEFLY_CLOCK_ANCHOR_NS: "${CLOCK_ANCHOR_NS}", EDGEFLY_CLOCK_BOOT_ID: "${ROBOT_BOOT_ID}"}
+    env: *robot_clock
     command: [edgefly-reference-generator, --config, "${CFG}/reference_generator.yaml", --config, "${PROFILE_CFG}/reference_generator.yaml", --set, dds.discovery=simple,
               --domain-id, "0", --set, "type=${TRAJECTORY}"]
     after: [recorder]
