@@ -24,6 +24,11 @@ add_subdirectory(identify)
 # edgefly-launch run on small sh launch files (no DDS).
 add_subdirectory(launch)
 
+# A fatal signal is reported with its stack in the component's log (components/common/src/app.cpp).
+add_test(NAME integration.crash_report COMMAND bash ${PROJECT_SOURCE_DIR}/test/integration/crash_report.sh)
+set_tests_properties(integration.crash_report PROPERTIES LABELS integration TIMEOUT 60
+  ENVIRONMENT "EDGEFLY_BIN=${PROJECT_BINARY_DIR}/bin")
+
 # The tolerance sweep's ablation modes are what they say (edge uncompensated, edge compensated, onboard).
 add_test(NAME integration.ablation COMMAND bash ${PROJECT_SOURCE_DIR}/test/integration/ablation.sh)
 set_tests_properties(integration.ablation PROPERTIES LABELS integration TIMEOUT 240 RUN_SERIAL TRUE

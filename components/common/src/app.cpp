@@ -3,13 +3,17 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 
+#include <execinfo.h>
 #include <pthread.h>
+#include <unistd.h>
 
 #include <csignal>
+#include <cstring>
 #include <condition_variable>
 #include <iostream>
 #include <mutex>
 #include <thread>
+#include <vector>
 
 namespace edgefly::app {
 namespace {
@@ -35,6 +39,54 @@ void start_signal_watcher() {
     }
     g_cv.notify_all();
   }).detach();
+}
+
+// A fatal signal (SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT) writes its name and the stack to stderr
+// before the process dies as it would have (the same signal, so exit status and core dumps are
+// unchanged): a crash in a clean-clone CI run, where no core is kept, then names its functions
+// (libfastrtps's exported ones too) in the component's log. Only async-signal-safe calls after the
+// start; backtrace() is called once here so that it has loaded its unwinder before any crash.
+// Not under a sanitizer: its own handler reports more and must stay installed.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define EDGEFLY_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
+#define EDGEFLY_SANITIZED 1
+#endif
+#endif
+
+void on_fatal_signal(int sig) {
+  const char* name = sig == SIGSEGV ? "SIGSEGV" : sig == SIGBUS ? "SIGBUS" : sig == SIGILL ? "SIGILL"
+                     : sig == SIGFPE ? "SIGFPE" : "SIGABRT";
+  const char head[] = "\n*** fatal signal ";
+  const char tail[] = "; stack (most recent call first):\n";
+  (void)!write(STDERR_FILENO, head, sizeof head - 1);
+  (void)!write(STDERR_FILENO, name, std::strlen(name));
+  (void)!write(STDERR_FILENO, tail, sizeof tail - 1);
+  void* frames[64];
+  const int n = backtrace(frames, 64);
+  backtrace_symbols_fd(frames, n, STDERR_FILENO);
+  // SA_RESETHAND restored the default action: the same signal again ends the process as it would have.
+  raise(sig);
+}
+
+void install_crash_reporter() {
+#ifndef EDGEFLY_SANITIZED
+  void* warm[1];
+  (void)backtrace(warm, 1);
+  // The main thread's own signal stack, so its stack overflowing still reports (other threads report
+  // any other fault on their stacks).
+  static std::vector<char> alt(1 << 16);
+  stack_t ss{};
+  ss.ss_sp = alt.data();
+  ss.ss_size = alt.size();
+  sigaltstack(&ss, nullptr);
+  struct sigaction sa {};
+  sa.sa_handler = on_fatal_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND | SA_ONSTACK;
+  for (int sig : {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT}) sigaction(sig, &sa, nullptr);
+#endif
 }
 
 }  // namespace
@@ -182,6 +234,7 @@ int run(int argc, char** argv, const Identity& id, const DeclareFn& declare, con
 
   common.config_path = config_paths.empty() ? std::string() : config_paths.front();
   start_signal_watcher();
+  install_crash_reporter();
   try {
     Context ctx(id, common);
     run_fn(ctx);

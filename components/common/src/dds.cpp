@@ -43,6 +43,13 @@ void ParticipantOptions::bind(params::Table& t) {
         "IPv4 addresses (comma-separated) the UDP transport may use, e.g. 127.0.0.1 to keep DDS on this host; "
         "empty = env EDGEFLY_DDS_INTERFACES, else every interface. A discovery server must then listen on one "
         "of them (not 0.0.0.0, which announces the host's other addresses)");
+  // A participant that starts after the others hears an older one only at that one's next
+  // announcement (Fast DDS 2.9.1, simple discovery: about half the late joiners waited the whole
+  // 3 s period in docs/dds.md's measurement); the period bounds that wait.
+  t.add("dds.announcement_period_s", &announcement_period_s,
+        "participant announcement period [s], the longest a component started later waits to hear an older one; "
+        "0 = the XML profile's value (Fast DDS default 3 s)",
+        0.0, 60.0);
   t.add("dds.security_role", &security_role, "identity (certificate) to use from security_dir; empty = component role");
   t.rule([this]() -> std::optional<std::string> {
     if ((discovery == "client" || discovery == "super_client") && discovery_servers.empty() &&
@@ -104,6 +111,18 @@ void apply_discovery(const ParticipantOptions& o, fdds::DomainParticipantQos& qo
   std::string servers = o.discovery_servers;
   if (servers.empty() && std::getenv("ROS_DISCOVERY_SERVER")) servers = std::getenv("ROS_DISCOVERY_SERVER");
   auto& dc = qos.wire_protocol().builtin.discovery_config;
+  if (o.announcement_period_s > 0.0) {
+    const double lease_s = dc.leaseDuration.seconds + dc.leaseDuration.nanosec * 1e-9;
+    if (o.announcement_period_s >= lease_s) {
+      std::ostringstream msg;
+      msg << "dds.announcement_period_s: " << o.announcement_period_s
+          << " s is not shorter than the participant lease duration (" << lease_s
+          << " s, from the XML profile or Fast DDS's default): remote participants would drop this one between "
+             "announcements; choose a shorter period";
+      throw params::ConfigError(msg.str());
+    }
+    dc.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(o.announcement_period_s);
+  }
   if (o.discovery == "simple" || (o.discovery == "auto" && servers.empty())) {
     dc.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::SIMPLE;
     // Fast DDS 2.9 turns a SIMPLE participant into a CLIENT of ROS_DISCOVERY_SERVER when that

@@ -425,19 +425,58 @@ def fly_standby(suite):
     # Ready (solving) says mpc-b hears the vehicle, not that the relay has matched its command writer:
     # both match through server 1 alone, and on a loaded host the second can come seconds later.
     # Wait (bounded) for both sides of that match before taking the primary away; the check reports it.
+    # Nor that it solves: that needs the vehicle's odometry and the reference, each matched through
+    # server 1 too. Wait (bounded) for its solve counter to move as well.
     t_ready = time.time()
     end = t_ready + 10.0
-    matched_b = matched_relay = None
-    while time.time() < end and (matched_b is None or matched_relay is None):
-        if matched_b is None and metric(scrape(METRICS["mpc-b"], timeout=0.5), "edgefly_mpc_command_readers_matched") >= 1:
+    matched_b = matched_relay = solving_b = None
+    first_solves = None
+    while time.time() < end and (matched_b is None or matched_relay is None or solving_b is None):
+        text = scrape(METRICS["mpc-b"], timeout=0.5)
+        if matched_b is None and metric(text, "edgefly_mpc_command_readers_matched") >= 1:
             matched_b = time.time() - t_ready
+        solves = metric(text, "edgefly_mpc_solves_total")
+        if solving_b is None and not math.isnan(solves):
+            if first_solves is None:
+                first_solves = solves
+            elif solves > first_solves:
+                solving_b = time.time() - t_ready
         if matched_relay is None and f.match_gained("relay", t_kill_b):
             matched_relay = time.time() - t_ready
         time.sleep(0.05)
-    f.data["mpc_b_match_after_ready_s"] = {"mpc-b": matched_b, "relay": matched_relay}
+    f.data["mpc_b_match_after_ready_s"] = {"mpc-b": matched_b, "relay": matched_relay, "solving": solving_b}
     f.sleep_until(max(time.time() + 2.0, base + 11.0))
+    before = {"relay": scrape_list(METRICS["relay"]), "mpc-b": scrape_list(METRICS["mpc-b"])}
     f.signal("mpc-a", signal.SIGKILL, "kill -9 mpc-a again")
+    # What the relay and mpc-b did in the 2 s after (printed with the check, so a red run says
+    # whether mpc-b's commands arrived and were refused, or never came).
+    time.sleep(2.0)
+    f.data["second_kill"] = {"before": before,
+                             "after": {"relay": scrape_list(METRICS["relay"]), "mpc-b": scrape_list(METRICS["mpc-b"])}}
     return f
+
+
+def second_kill_text(d):
+    """'relay accepted +N, rejected {reason: +n}, deadline missed +n, writers matched N; mpc-b solves +N'."""
+    if not d or not all(d[k].get(p) for k in ("before", "after") for p in ("relay", "mpc-b")):
+        return "metrics not scraped"
+    b = {p: unlist(v) for p, v in d["before"].items()}
+    a = {p: unlist(v) for p, v in d["after"].items()}
+
+    def delta(proc, name, **labels):
+        return metric(a[proc], name, **labels) - metric(b[proc], name, **labels)
+
+    rejected = {}
+    for (n, labels), _ in a["relay"].items():
+        if n == "edgefly_relay_commands_rejected_total":
+            reason = dict(labels).get("reason", "?")
+            v = delta("relay", n, reason=reason)
+            if v:
+                rejected[reason] = int(v)
+    return (f"relay accepted +{delta('relay', 'edgefly_relay_commands_accepted_total'):.0f}, rejected {rejected or '{}'}, "
+            f"deadline missed +{delta('relay', 'edgefly_relay_command_deadline_missed_total'):.0f}, writers matched "
+            f"{metric(a['relay'], 'edgefly_relay_command_writers_matched'):.0f}; mpc-b solves "
+            f"+{delta('mpc-b', 'edgefly_mpc_solves_total'):.0f} (2 s after the kill)")
 
 
 def check_standby(f, run):
@@ -471,7 +510,10 @@ def check_standby(f, run):
     c.check("restarted mpc-b's command writer matched, after ready [s] (mpc-b / relay side)",
             " / ".join("never" if m.get(k) is None else fmt(m[k], 2) for k in ("mpc-b", "relay")),
             m.get("mpc-b") is not None and m.get("relay") is not None, "both within 10 s")
-    c.check("rejoined replica plays", after["controllers"], "mpc-b" in after["controllers"], "mpc-b")
+    c.check("restarted mpc-b solving (odometry and reference heard), after ready [s]",
+            "never" if m.get("solving") is None else fmt(m["solving"], 2), m.get("solving") is not None, "within 10 s")
+    c.check("rejoined replica plays", f"{after['controllers']}; {second_kill_text(f.data.get('second_kill'))}",
+            "mpc-b" in after["controllers"], "mpc-b")
     check_max_error(c.v, run, 0.2, t_ds, t_k + 3.0, min_samples=MIN_WINDOW_TRACK)
     check_gaps(c.v, run, 100, t_k, t_k + 2.0, name="command gap at that failover [ms]")
     c.check("launcher exit", f.rc, f.rc == 0, "0")

@@ -5,6 +5,10 @@
 # participants unmatched for good in 20 of 30 rounds here (EDGEFLY_FASTDDS_AUTH_GUARD=off;
 # docs/security.md, "Secure discovery"); with it, in none of 30. The positive control is in the summary: guard=on and
 # guard_calls > 0 (Fast DDS's own calls went through the guard), and every round complete.
+# Each round then has every participant create STRESS_CHURN (default 20) more readers at once while
+# the others' protected discovery traffic arrives: the guard's second lock (a reader's crypto handle
+# registered exclusive of the receive threads' decoding, docs/security.md) must neither deadlock
+# nor let the process crash.
 # Exit 0 pass, 1 FAIL.
 source "$(dirname "$0")/lib.sh"
 rounds="${STRESS_ROUNDS:-10}"
@@ -12,7 +16,7 @@ pki=$(make_pki)
 out="$work/stress.out"
 rc=0
 timeout 300 edgefly-sec-discovery-stress --pki "$pki" --participants "${STRESS_PARTICIPANTS:-8}" --rounds "$rounds" \
-  --domain-id 70 > "$out" 2>&1 || rc=$?
+  --churn "${STRESS_CHURN:-20}" --domain-id 70 > "$out" 2>&1 || rc=$?
 cat "$out"
 summary=$(grep -o 'stress summary: .*' "$out") || fail "no summary line (exit $rc)"
 value() { summary_field "$summary" "$1"; }

@@ -9,6 +9,10 @@
 // run the handshakes of several remote participants on several threads at once: the race that
 // edgefly's auth guard (components/common/src/fastdds_auth_guard.cpp) serializes. With
 // EDGEFLY_FASTDDS_AUTH_GUARD=off the same run shows what the guard prevents.
+// --churn K: once a round has matched, every participant creates K more readers at once, each on
+// its own thread, while the others' protected discovery traffic arrives (the second race the guard
+// closes: a registration growing a participant's crypto handle list under a receive thread's
+// lookup in it; without the guard that reads freed memory, e.g. a SIGSEGV).
 // Exit 0: every round complete; 1: a round timed out with pairs unmatched; 2: bad arguments.
 #include "edgefly/common/dds.hpp"
 #include "edgefly/common/fastdds_auth_guard.hpp"
@@ -55,11 +59,14 @@ int main(int argc, char** argv) {
   double timeout_s = 15.0;
   int domain = 63;
   std::string role = "msg_echo";
+  int churn = 0;
   cli.add_option("--pki", pki, "PKI folder (scripts/make-pki)")->required()->check(CLI::ExistingDirectory);
   cli.add_option("--participants", participants, "participants per round")->check(CLI::Range(2, 32));
   cli.add_option("--rounds", rounds, "rounds")->check(CLI::Range(1, 1000));
   cli.add_option("--timeout", timeout_s, "seconds a round may take to match every pair")->check(CLI::Range(1.0, 120.0));
   cli.add_option("--domain-id", domain, "DDS domain")->check(CLI::Range(0, 232));
+  cli.add_option("--churn", churn, "readers each participant creates at once after a round has matched")
+      ->check(CLI::Range(0, 1000));
   cli.add_option("--role", role, "identity of every participant (its grant must cover rt/*/test/*)");
   CLI11_PARSE(cli, argc, argv);
 
@@ -104,6 +111,22 @@ int main(int argc, char** argv) {
       std::cout << "round " << r << ": INCOMPLETE after " << took_s << " s, " << missing << " (reader, writer) pairs unmatched; readers' matches:";
       for (const auto& m : members) std::cout << ' ' << m.reader->matched();
       std::cout << std::endl;
+    }
+    if (churn > 0) {
+      std::vector<std::vector<std::unique_ptr<CommandReader>>> extra(members.size());
+      std::vector<std::thread> threads;
+      const auto c0 = Clock::now();
+      for (std::size_t i = 0; i < members.size(); ++i)
+        threads.emplace_back([&, i] {
+          for (int k = 0; k < churn; ++k)
+            extra[i].push_back(std::make_unique<CommandReader>(
+                *members[i].participant, topic, edgefly::dds::Qos::command(),
+                [](const edgefly::msg::MpcCommand&, const edgefly::dds::SampleMeta&) {}));
+        });
+      for (auto& t : threads) t.join();
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));  // their discovery traffic still arriving
+      std::cout << "round " << r << ": churn, " << churn * participants << " readers created in "
+                << std::chrono::duration<double>(Clock::now() - c0).count() << " s" << std::endl;
     }
     // Endpoints before participants (a Participant deletes its contained entities anyway).
     for (auto& m : members) { m.reader.reset(); m.writer.reset(); }

@@ -1,5 +1,5 @@
 // The Fast DDS 2.9.1 auth race guard (edgefly/common/fastdds_auth_guard.hpp): a test executable
-// linked like every component resolves libfastrtps's two SecurityManager functions to the guard,
+// linked like every component resolves libfastrtps's five SecurityManager functions to the guard,
 // and EDGEFLY_FASTDDS_AUTH_GUARD=off is seen. That the library really calls it, and what it
 // prevents, is shown with secure participants by system.security.discovery_stress.
 #include "edgefly/common/fastdds_auth_guard.hpp"

@@ -40,6 +40,7 @@ struct ParticipantOptions {
   std::string security_dir;           // folder with DDS Security material ("" = security off)
   std::string security_role;          // identity in security_dir (defaults to the component's role)
   std::string interfaces;             // IPv4 addresses UDP may use ("" = env EDGEFLY_DDS_INTERFACES, else all)
+  double announcement_period_s = 0.5; // participant announcement period (0 = the XML profile's / Fast DDS's 3 s)
 
   void bind(params::Table& table);
 };

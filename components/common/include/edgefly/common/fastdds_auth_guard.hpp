@@ -11,10 +11,15 @@
 // relay that never heard its MPC, a recorder that never heard the reference generator, a rogue of
 // the security tests that never heard the vehicle.
 //
-// The guard puts one mutex around each of the two functions. Both are exported by libfastrtps and
+// A second race on the same library: SecurityManager::register_local_reader / _writer append the
+// endpoint's crypto handle to its participant's handle list while receive threads look endpoints up
+// in that list, unlocked, in ::decode_rtps_submessage (docs/security.md, "A second race"). The
+// guard takes a shared_mutex exclusively around the registrations and shared around the decoding.
+//
+// The guard puts one mutex around each of the two matching functions. Both are exported by libfastrtps and
 // called through its PLT, so a definition in the executable (which the dynamic linker searches
 // first) takes their place; it locks and calls the library's own (dlvsym RTLD_NEXT). The
-// executables export the two symbols (edgefly_common's link options). EDGEFLY_FASTDDS_AUTH_GUARD=off
+// executables export the five symbols (edgefly_common's link options). EDGEFLY_FASTDDS_AUTH_GUARD=off
 // calls the library's functions unlocked (to measure what the guard prevents:
 // test/system/security/discovery_stress_main.cpp).
 #pragma once
@@ -24,13 +29,14 @@
 
 namespace edgefly::fastdds_auth_guard {
 
-/// True when the running process resolves Fast DDS's two functions to the guard's and the guard is
+/// True when the running process resolves Fast DDS's five functions to the guard's and the guard is
 /// not switched off.
 bool active();
 /// One line for a start-up log: "on (...)", "off (EDGEFLY_FASTDDS_AUTH_GUARD=off)" or "not in use (...)"
 /// with the reason.
 std::string describe();
-/// How many times Fast DDS called the two functions through the guard (locked or, when off, not):
+/// How many times Fast DDS called the matching and registering functions through the guard (locked
+/// or, when off, not; the per-message decoding is not counted):
 /// > 0 once a secure participant has discovered a remote one, the proof that the guard is on the
 /// library's call path.
 std::uint64_t calls();
