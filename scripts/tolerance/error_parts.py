@@ -2,10 +2,10 @@
 """Parts of a flight's tracking error (docs/results.md "What the compensated loop's extra error is"):
 radial / along-track / vertical mean and sd after the ramp-in, from each run folder's tracking.csv.
   scripts/tolerance/error_parts.py RUN_DIR [RUN_DIR ...]"""
-import csv, sys, os, math, statistics
+import sys, os, math, statistics
+from tracking_rows import rows_after_ramp
 for run in sys.argv[1:]:
-    rows = [[float(r[k]) for k in ("t_s","x_m","y_m","z_m","x_ref_m","y_ref_m","z_ref_m")] for r in csv.DictReader(open(run+"/tracking.csv"))]
-    t0 = rows[0][0]; rows = [r for r in rows if r[0] > t0 + 6.5]
+    rows = rows_after_ramp(run)
     cx = statistics.fmean(r[4] for r in rows); cy = statistics.fmean(r[5] for r in rows)
     rad, tan, ver = [], [], []
     for a, b in zip(rows, rows[1:]):

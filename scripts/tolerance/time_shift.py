@@ -2,7 +2,8 @@
 """The time shift (-150..150 ms, 5 ms steps) that best aligns a flight's path with its reference, after
 the ramp-in, and the RMS error left (docs/results.md "What the compensated loop's extra error is").
   scripts/tolerance/time_shift.py RUN_DIR [RUN_DIR ...]"""
-import csv, sys, os, math, bisect
+import sys, os, math, bisect
+from tracking_rows import rows_after_ramp
 def interp(ts, vs, x):
     i = bisect.bisect_left(ts, x)
     if i <= 0: return vs[0]
@@ -10,9 +11,7 @@ def interp(ts, vs, x):
     a = (x - ts[i-1]) / (ts[i] - ts[i-1])
     return vs[i-1] + a * (vs[i] - vs[i-1])
 for run in sys.argv[1:]:
-    rows = [[float(r[k]) for k in ("t_s","x_m","y_m","z_m","x_ref_m","y_ref_m","z_ref_m")] for r in csv.DictReader(open(run+"/tracking.csv"))]
-    t0 = rows[0][0]
-    rows = [r for r in rows if r[0] > t0 + 6.5]
+    rows = rows_after_ramp(run)
     ts = [r[0] for r in rows]
     refs = [[r[4+i] for r in rows] for i in range(3)]
     def rms(d):

@@ -422,11 +422,11 @@ def fly_standby(suite):
     f.wait_for("mpc-b restarted", lambda: f.restarts.get("mpc-b", 0) >= 1, 10)
     t_kill_b = f.events[-1][1]
     f.wait_for("mpc-b ready again", lambda: f.line_after(r"mpc-b is ready", t_kill_b), 15)
-    # Ready (solving) says mpc-b hears the vehicle, not that the relay has matched its command writer:
-    # both match through server 1 alone, and on a loaded host the second can come seconds later.
-    # Wait (bounded) for both sides of that match before taking the primary away; the check reports it.
-    # Nor that it solves: that needs the vehicle's odometry and the reference, each matched through
-    # server 1 too. Wait (bounded) for its solve counter to move as well.
+    # Ready (/healthz answers) says neither that the relay has matched mpc-b's command writer nor that
+    # mpc-b solves (healthy while it still waits for odometry and reference): each of those matches
+    # goes through server 1 alone, and on a loaded host one can come seconds later. Wait (bounded)
+    # for both sides of the command match and for its solve counter to move before taking the
+    # primary away; the checks report the times.
     t_ready = time.time()
     end = t_ready + 10.0
     matched_b = matched_relay = solving_b = None
