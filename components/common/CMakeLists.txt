@@ -85,10 +85,12 @@ target_link_libraries(edgefly_common
   PUBLIC edgefly::types edgefly::convert edgefly::params edgefly::host_id edgefly::ros2 edgefly::msgs fastrtps fastcdr CLI11::CLI11 spdlog::spdlog Threads::Threads
   PRIVATE PkgConfig::httplib edgefly::security ${CMAKE_DL_LIBS} edgefly_warnings)
 # The Fast DDS 2.9.1 security race guard (include/edgefly/common/fastdds_auth_guard.hpp): every
-# executable exports the guard's five definitions, so libfastrtps's calls reach them.
+# executable exports the guard's seven definitions, so libfastrtps's calls reach them.
 target_link_options(edgefly_common INTERFACE
   "LINKER:--export-dynamic-symbol=_ZN8eprosima8fastrtps4rtps8security15SecurityManager23match_builtin_endpointsERKNS1_20ParticipantProxyDataE"
   "LINKER:--export-dynamic-symbol=_ZN8eprosima8fastrtps4rtps8security15SecurityManager36match_builtin_key_exchange_endpointsERKNS1_20ParticipantProxyDataE"
   "LINKER:--export-dynamic-symbol=_ZN8eprosima8fastrtps4rtps8security15SecurityManager21register_local_readerERKNS1_6GUID_tERKNS1_14PropertyPolicyERNS2_26EndpointSecurityAttributesE"
   "LINKER:--export-dynamic-symbol=_ZN8eprosima8fastrtps4rtps8security15SecurityManager21register_local_writerERKNS1_6GUID_tERKNS1_14PropertyPolicyERNS2_26EndpointSecurityAttributesE"
-  "LINKER:--export-dynamic-symbol=_ZNK8eprosima8fastrtps4rtps8security15SecurityManager22decode_rtps_submessageERNS1_12CDRMessage_tES5_RKNS1_12GuidPrefix_tE")
+  "LINKER:--export-dynamic-symbol=_ZNK8eprosima8fastrtps4rtps8security15SecurityManager22decode_rtps_submessageERNS1_12CDRMessage_tES5_RKNS1_12GuidPrefix_tE"
+  "LINKER:--export-dynamic-symbol=_ZN8eprosima8fastrtps4rtps8security15SecurityManager18remove_participantERKNS1_20ParticipantProxyDataE"
+  "LINKER:--export-dynamic-symbol=_ZN8eprosima8fastrtps4rtps8security15SecurityManager34remove_discovered_participant_infoERKSt10unique_ptrINS3_25DiscoveredParticipantInfo18AuthenticationInfoESt14default_deleteIS6_EE")

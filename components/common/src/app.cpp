@@ -41,6 +41,8 @@ void start_signal_watcher() {
   }).detach();
 }
 
+}  // namespace
+
 // A fatal signal (SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT) writes its name and the stack to stderr
 // before the process dies as it would have (the same signal, so exit status and core dumps are
 // unchanged): a crash in a clean-clone CI run, where no core is kept, then names its functions
@@ -54,6 +56,8 @@ void start_signal_watcher() {
 #define EDGEFLY_SANITIZED 1
 #endif
 #endif
+
+namespace {
 
 void on_fatal_signal(int sig) {
   const char* name = sig == SIGSEGV ? "SIGSEGV" : sig == SIGBUS ? "SIGBUS" : sig == SIGILL ? "SIGILL"
@@ -69,6 +73,8 @@ void on_fatal_signal(int sig) {
   // SA_RESETHAND restored the default action: the same signal again ends the process as it would have.
   raise(sig);
 }
+
+}  // namespace
 
 void install_crash_reporter() {
 #ifndef EDGEFLY_SANITIZED
@@ -89,7 +95,6 @@ void install_crash_reporter() {
 #endif
 }
 
-}  // namespace
 
 Context::Context(const Identity& id, const CommonOptions& options)
     : id_(id), options_(options), start_(std::chrono::steady_clock::now()) {

@@ -9,6 +9,12 @@
 # the others' protected discovery traffic arrives: the guard's second lock (a reader's crypto handle
 # registered exclusive of the receive threads' decoding, docs/security.md) must neither deadlock
 # nor let the process crash.
+# The churned readers must all match (and every writer all of them) before the round is torn down:
+# tearing down with their discovery in flight runs into Fast DDS 2.9.1 defects that edgefly does not
+# guard (docs/security.md, "Tearing down under discovery load"). Each participant deleted makes the
+# others run SecurityManager::remove_participant, whose deadlock the guard removes ("A deadlock on
+# leaving"): the summary's deferred > 0 shows that path went through the guard. The tool's watchdog
+# names a phase that hung and prints the stacks.
 # Exit 0 pass, 1 FAIL.
 source "$(dirname "$0")/lib.sh"
 rounds="${STRESS_ROUNDS:-10}"
@@ -18,11 +24,16 @@ rc=0
 timeout 300 edgefly-sec-discovery-stress --pki "$pki" --participants "${STRESS_PARTICIPANTS:-8}" --rounds "$rounds" \
   --churn "${STRESS_CHURN:-20}" --domain-id 70 > "$out" 2>&1 || rc=$?
 cat "$out"
+hung=$(grep -m1 -o 'stress: HUNG: .*' "$out") && fail "${hung#stress: } (exit $rc)"
+grep -q '^\*\*\* fatal signal' "$out" && fail "the stress tool crashed ($(grep -m1 -o 'fatal signal [A-Z]*' "$out"), exit $rc): its stack is above"
 summary=$(grep -o 'stress summary: .*' "$out") || fail "no summary line (exit $rc)"
 value() { summary_field "$summary" "$1"; }
 [ "$(value guard)" = on ] && [ "$(value guard_calls)" -gt 0 ] ||
   fail "the auth guard is not on Fast DDS's call path: $summary"
 ok "auth guard on Fast DDS's call path: $(value guard_calls) calls"
+[ "$(value deferred)" -gt 0 ] ||
+  fail "no leaving participant's authentication info went through the guard (deferred=0): $summary"
+ok "leaving participants' authentication infos destroyed after remove_participant's lock: $(value deferred)"
 [ "$rc" = 0 ] && [ "$(value complete)" = "$rounds" ] ||
   fail "secure discovery left reader/writer pairs unmatched: $summary"
 ok "every round complete: $summary"

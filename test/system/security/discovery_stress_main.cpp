@@ -3,8 +3,10 @@
 // and waits until every reader has matched every writer (N each: the N - 1 remote ones and its own
 // participant's). It repeats this for R rounds and prints one line per round and a summary the
 // tests parse:
-//   stress summary: rounds=R complete=C participants=N worst_match_s=X incomplete_pairs=P guard=on|off guard_calls=K
-// (guard_calls: Fast DDS's calls that went through the guard, locked or not; > 0 shows it is on the path).
+//   stress summary: rounds=R complete=C participants=N worst_match_s=X incomplete_pairs=P guard=on|off guard_calls=K deferred=D
+// (guard_calls: Fast DDS's calls that went through the guard, locked or not; > 0 shows it is on the path;
+// deferred: leaving participants' authentication infos the guard destroyed after
+// SecurityManager::remove_participant's lock, > 0 shows the deadlock's path goes through it).
 // N participants authenticating with each other at the same moment is what makes Fast DDS 2.9.1
 // run the handshakes of several remote participants on several threads at once: the race that
 // edgefly's auth guard (components/common/src/fastdds_auth_guard.cpp) serializes. With
@@ -12,8 +14,16 @@
 // --churn K: once a round has matched, every participant creates K more readers at once, each on
 // its own thread, while the others' protected discovery traffic arrives (the second race the guard
 // closes: a registration growing a participant's crypto handle list under a receive thread's
-// lookup in it; without the guard that reads freed memory, e.g. a SIGSEGV).
-// Exit 0: every round complete; 1: a round timed out with pairs unmatched; 2: bad arguments.
+// lookup in it; without the guard that reads freed memory, e.g. a SIGSEGV). The round is complete
+// when these readers too have matched every writer, and only then torn down: deleting endpoints
+// and participants while the churn's discovery traffic is still in flight runs into two defects of
+// Fast DDS 2.9.1 that edgefly does not guard against (docs/security.md, "Tearing down under
+// discovery load"); --no-settle does it anyway, to reproduce them.
+// A watchdog ends a phase (create, match, churn, tear down) that has not finished in --hang-s: it
+// names the round and the phase, prints every thread's stack and, for each thread waiting for a
+// mutex or rwlock, the thread that owns it (when gdb is installed), and exits 3.
+// Exit 0: every round complete; 1: a round timed out with pairs unmatched; 2: bad arguments; 3: hung.
+#include "edgefly/common/app.hpp"
 #include "edgefly/common/dds.hpp"
 #include "edgefly/common/fastdds_auth_guard.hpp"
 
@@ -21,8 +31,15 @@
 
 #include <CLI/CLI.hpp>
 
+#include <sys/prctl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <cstdint>
+#include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -49,6 +66,61 @@ int missing_pairs(const std::vector<Member>& members) {
   return missing;
 }
 
+// The phase the main thread is in, and since when; the watchdog thread reads them.
+struct Phase {
+  std::atomic<int> round{0};
+  std::atomic<const char*> name{"start"};
+  std::atomic<std::int64_t> since_ns{0};
+  void enter(int r, const char* n) {
+    round = r;
+    name = n;
+    since_ns = Clock::now().time_since_epoch().count();
+  }
+};
+
+// gdb (Python): each thread blocked in pthread_mutex_lock / pthread_rwlock_*lock, the lock and its
+// owner (a mutex's __owner is the owning thread's LWP; a rwlock records only its writer).
+constexpr const char* kLockOwnersPy = R"(import gdb
+for th in gdb.selected_inferior().threads():
+    th.switch()
+    f = gdb.newest_frame()
+    for _ in range(8):
+        if f is None:
+            break
+        name = f.name() or ''
+        if 'pthread_mutex_lock' in name or 'pthread_rwlock_wrlock' in name or 'pthread_rwlock_rdlock' in name:
+            f.select()
+            try:
+                if 'mutex' in name:
+                    m = gdb.parse_and_eval('mutex')['__data']
+                    print('lock: LWP %d waits for mutex %s owned by LWP %s' % (th.ptid[1], gdb.parse_and_eval('mutex'), m['__owner']))
+                else:
+                    r = gdb.parse_and_eval('rwlock')['__data']
+                    print('lock: LWP %d waits for rwlock %s writer LWP %s readers %s' % (th.ptid[1], gdb.parse_and_eval('rwlock'), r['__cur_writer'], r['__readers']))
+            except gdb.error as e:
+                print('lock: LWP %d in %s: %s' % (th.ptid[1], name, e))
+            break
+        f = f.older()
+)";
+
+[[noreturn]] void report_hang(const Phase& phase, double hang_s) {
+  std::cout << "stress: HUNG: round " << phase.round.load() << " did not finish its phase '" << phase.name.load()
+            << "' in " << hang_s << " s (a deadlock: docs/security.md, \"A deadlock on leaving\")" << std::endl;
+  if (std::system("command -v gdb > /dev/null 2>&1") == 0) {
+    prctl(PR_SET_PTRACER, PR_SET_PTRACER_ANY, 0, 0, 0);
+    const std::string py = "/tmp/edgefly-stress-locks-" + std::to_string(getpid()) + ".py";
+    std::ofstream(py) << kLockOwnersPy;
+    const std::string cmd = "gdb -p " + std::to_string(getpid()) + " -batch -ex 'set pagination off' -ex 'thread apply all bt' -x " +
+                            py + " 2>&1 | grep -E '^(Thread|#|lock: )'; rm -f " + py;
+    std::cout << "stress: every thread's stack:" << std::endl;
+    std::system(cmd.c_str());
+  } else {
+    std::cout << "stress: (gdb is not installed: no stacks)" << std::endl;
+  }
+  std::cout.flush();
+  _exit(3);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -60,6 +132,8 @@ int main(int argc, char** argv) {
   int domain = 63;
   std::string role = "msg_echo";
   int churn = 0;
+  double hang_s = 90.0;
+  bool settle = true;
   cli.add_option("--pki", pki, "PKI folder (scripts/make-pki)")->required()->check(CLI::ExistingDirectory);
   cli.add_option("--participants", participants, "participants per round")->check(CLI::Range(2, 32));
   cli.add_option("--rounds", rounds, "rounds")->check(CLI::Range(1, 1000));
@@ -67,8 +141,14 @@ int main(int argc, char** argv) {
   cli.add_option("--domain-id", domain, "DDS domain")->check(CLI::Range(0, 232));
   cli.add_option("--churn", churn, "readers each participant creates at once after a round has matched")
       ->check(CLI::Range(0, 1000));
+  cli.add_flag("!--no-settle", settle,
+               "tear a round down 0.3 s after its churn instead of once every churned reader has matched "
+               "(reproduces Fast DDS 2.9.1's teardown races: docs/security.md)");
+  cli.add_option("--hang-s", hang_s, "seconds a phase may take before the watchdog reports a hang")
+      ->check(CLI::Range(20.0, 600.0));
   cli.add_option("--role", role, "identity of every participant (its grant must cover rt/*/test/*)");
   CLI11_PARSE(cli, argc, argv);
+  edgefly::app::install_crash_reporter();
 
   edgefly::dds::ParticipantOptions options;
   options.domain_id = domain;
@@ -81,9 +161,21 @@ int main(int argc, char** argv) {
             << ", auth guard " << (guard ? "on" : "off") << " (" << edgefly::fastdds_auth_guard::describe() << ")"
             << std::endl;
 
+  Phase phase;
+  phase.enter(0, "start");
+  std::thread watchdog([&phase, hang_s] {
+    for (;;) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));
+      const auto since = Clock::time_point(Clock::duration(phase.since_ns.load()));
+      if (std::chrono::duration<double>(Clock::now() - since).count() > hang_s) report_hang(phase, hang_s);
+    }
+  });
+  watchdog.detach();
+
   int complete = 0, incomplete_pairs = 0;
   double worst_s = 0.0;
   for (int r = 1; r <= rounds; ++r) {
+    phase.enter(r, "create");
     std::vector<Member> members(static_cast<std::size_t>(participants));
     const auto t0 = Clock::now();
     // All participants first (their handshakes start at once), then the endpoints.
@@ -95,25 +187,25 @@ int main(int argc, char** argv) {
       m.reader = std::make_unique<CommandReader>(*m.participant, topic, edgefly::dds::Qos::command(),
                                                  [](const edgefly::msg::MpcCommand&, const edgefly::dds::SampleMeta&) {});
     }
+    phase.enter(r, "match");
     int missing = missing_pairs(members);
     while (missing > 0 && std::chrono::duration<double>(Clock::now() - t0).count() < timeout_s) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
       missing = missing_pairs(members);
     }
     const double took_s = std::chrono::duration<double>(Clock::now() - t0).count();
-    if (missing == 0) {
-      ++complete;
-      worst_s = std::max(worst_s, took_s);
-      std::cout << "round " << r << ": complete, every reader matched " << participants << " writers in " << took_s
-                << " s" << std::endl;
-    } else {
+    if (missing > 0) {
       incomplete_pairs += missing;
       std::cout << "round " << r << ": INCOMPLETE after " << took_s << " s, " << missing << " (reader, writer) pairs unmatched; readers' matches:";
       for (const auto& m : members) std::cout << ' ' << m.reader->matched();
       std::cout << std::endl;
+    } else {
+      std::cout << "round " << r << ": every reader matched " << participants << " writers in " << took_s << " s" << std::endl;
     }
+    std::vector<std::vector<std::unique_ptr<CommandReader>>> extra(members.size());
+    int churn_missing = 0;
     if (churn > 0) {
-      std::vector<std::vector<std::unique_ptr<CommandReader>>> extra(members.size());
+      phase.enter(r, "churn");
       std::vector<std::thread> threads;
       const auto c0 = Clock::now();
       for (std::size_t i = 0; i < members.size(); ++i)
@@ -124,16 +216,52 @@ int main(int argc, char** argv) {
                 [](const edgefly::msg::MpcCommand&, const edgefly::dds::SampleMeta&) {}));
         });
       for (auto& t : threads) t.join();
-      std::this_thread::sleep_for(std::chrono::milliseconds(300));  // their discovery traffic still arriving
-      std::cout << "round " << r << ": churn, " << churn * participants << " readers created in "
-                << std::chrono::duration<double>(Clock::now() - c0).count() << " s" << std::endl;
+      const double created_s = std::chrono::duration<double>(Clock::now() - c0).count();
+      // Settled: every new reader has matched every writer and every writer every reader, so the
+      // crypto tokens of both sides have been exchanged.
+      phase.enter(r, "churn match");
+      const int readers_per_writer = participants * (1 + churn);
+      const auto churn_missing_pairs = [&] {
+        int n = 0;
+        for (const auto& readers : extra)
+          for (const auto& reader : readers) n += std::max(0, participants - reader->matched());
+        for (const auto& m : members) n += std::max(0, readers_per_writer - m.writer->matched());
+        return n;
+      };
+      churn_missing = churn_missing_pairs();
+      while (settle && churn_missing > 0 && std::chrono::duration<double>(Clock::now() - c0).count() < timeout_s) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        churn_missing = churn_missing_pairs();
+      }
+      if (!settle) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(300));  // their discovery traffic still arriving
+        churn_missing = 0;
+      }
+      std::cout << "round " << r << ": churn, " << churn * participants << " readers created in " << created_s << " s";
+      if (!settle)
+        std::cout << ", torn down unsettled (--no-settle)" << std::endl;
+      else if (churn_missing == 0)
+        std::cout << ", settled (each matched " << participants << " writers, each writer " << readers_per_writer
+                  << " readers) in " << std::chrono::duration<double>(Clock::now() - c0).count() << " s" << std::endl;
+      else
+        std::cout << ", INCOMPLETE: " << churn_missing << " (reader, writer) pairs unmatched after " << timeout_s << " s"
+                  << std::endl;
+      incomplete_pairs += churn_missing;
     }
-    // Endpoints before participants (a Participant deletes its contained entities anyway).
+    if (missing == 0 && churn_missing == 0) {
+      ++complete;
+      worst_s = std::max(worst_s, took_s);
+    }
+    // Endpoints before participants (a Participant deletes its contained entities anyway). Each
+    // participant deleted is one that leaves the others: their ::remove_participant runs.
+    phase.enter(r, "tear down");
+    extra.clear();
     for (auto& m : members) { m.reader.reset(); m.writer.reset(); }
     members.clear();
   }
   std::cout << "stress summary: rounds=" << rounds << " complete=" << complete << " participants=" << participants
             << " worst_match_s=" << worst_s << " incomplete_pairs=" << incomplete_pairs << " guard=" << (guard ? "on" : "off")
-            << " guard_calls=" << edgefly::fastdds_auth_guard::calls() << std::endl;
+            << " guard_calls=" << edgefly::fastdds_auth_guard::calls()
+            << " deferred=" << edgefly::fastdds_auth_guard::deferred_destructions() << std::endl;
   return complete == rounds ? 0 : 1;
 }

@@ -96,6 +96,11 @@ using RunFn = std::function<void(Context&)>;
 /// Parses, loads and validates, then calls run(ctx). Returns the process exit code.
 int run(int argc, char** argv, const Identity& id, const DeclareFn& declare, const RunFn& run);
 
+/// A fatal signal (SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT) writes its name and the stack to stderr,
+/// then ends the process as it would have. run() installs it; a test tool without run() may too.
+/// Does nothing under a sanitizer.
+void install_crash_reporter();
+
 /// Logs at most once per `period_s` per instance, and says how many were suppressed.
 class RateLimitedLog {
  public:

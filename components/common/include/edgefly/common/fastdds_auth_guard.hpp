@@ -16,10 +16,15 @@
 // in that list, unlocked, in ::decode_rtps_submessage (docs/security.md, "A second race"). The
 // guard takes a shared_mutex exclusively around the registrations and shared around the decoding.
 //
+// A deadlock in the same library: SecurityManager::remove_participant destroys a leaving remote
+// participant's handshake timer while holding the manager's mutex, and the timer's destruction can
+// wait for a thread that waits for that mutex (docs/security.md, "A deadlock on leaving"). The guard
+// destroys it after ::remove_participant has returned.
+//
 // The guard puts one mutex around each of the two matching functions. Both are exported by libfastrtps and
 // called through its PLT, so a definition in the executable (which the dynamic linker searches
 // first) takes their place; it locks and calls the library's own (dlvsym RTLD_NEXT). The
-// executables export the five symbols (edgefly_common's link options). EDGEFLY_FASTDDS_AUTH_GUARD=off
+// executables export the seven symbols (edgefly_common's link options). EDGEFLY_FASTDDS_AUTH_GUARD=off
 // calls the library's functions unlocked (to measure what the guard prevents:
 // test/system/security/discovery_stress_main.cpp).
 #pragma once
@@ -29,7 +34,7 @@
 
 namespace edgefly::fastdds_auth_guard {
 
-/// True when the running process resolves Fast DDS's five functions to the guard's and the guard is
+/// True when the running process resolves Fast DDS's seven functions to the guard's and the guard is
 /// not switched off.
 bool active();
 /// One line for a start-up log: "on (...)", "off (EDGEFLY_FASTDDS_AUTH_GUARD=off)" or "not in use (...)"
@@ -40,5 +45,9 @@ std::string describe();
 /// > 0 once a secure participant has discovered a remote one, the proof that the guard is on the
 /// library's call path.
 std::uint64_t calls();
+/// How many leaving participants' authentication infos the guard destroyed after
+/// SecurityManager::remove_participant released its lock: > 0 once a secure participant has seen a
+/// remote one leave, the proof that the deadlock's path goes through the guard.
+std::uint64_t deferred_destructions();
 
 }  // namespace edgefly::fastdds_auth_guard
