@@ -107,8 +107,9 @@ bool register_guarded(RegisterFn fn, void* self, const void* guid, const void* p
 }
 
 // SecurityManager::DiscoveredParticipantInfo::AuthenticationInfo of Fast DDS 2.9.1 (a private
-// header, src/cpp/rtps/security/SecurityManager.h): four pointer-sized trivially destructible
-// members and a SequenceNumber_t, then std::unique_ptr<TimedEvent> event_, 48 bytes in all. The
+// header, src/cpp/rtps/security/SecurityManager.h): two handle pointers, a 4-byte status, an int64
+// and a SequenceNumber_t (40 bytes, all trivially destructible), then std::unique_ptr<TimedEvent>
+// event_, 48 bytes in all. The
 // library's own remove_participant destroys it the same way: the TimedEvent at byte 40 through its
 // virtual destructor, then operator delete(info, 48).
 // Another version passes ::remove_participant through untouched.
@@ -182,9 +183,13 @@ extern "C" void edgefly_guard_remove_participant(void* self, const void* partici
   g_calls.fetch_add(1, std::memory_order_relaxed);
   if (off || !kAuthInfoLayoutKnown) return fn(self, participant_data);
   std::vector<void*> removed;
-  t_removed_auth_infos = &removed;
-  fn(self, participant_data);  // noexcept in effect: Fast DDS reports failures through its log
-  t_removed_auth_infos = nullptr;
+  {
+    struct Scope {
+      explicit Scope(std::vector<void*>* list) { t_removed_auth_infos = list; }
+      ~Scope() { t_removed_auth_infos = nullptr; }
+    } scope(&removed);
+    fn(self, participant_data);
+  }
   for (void* info : removed) destroy_authentication_info(info);
   g_deferred.fetch_add(removed.size(), std::memory_order_relaxed);
 }
