@@ -112,7 +112,8 @@ bool register_guarded(RegisterFn fn, void* self, const void* guid, const void* p
 // event_, 48 bytes in all. The
 // library's own remove_participant destroys it the same way: the TimedEvent at byte 40 through its
 // virtual destructor, then operator delete(info, 48).
-// Another version passes ::remove_participant through untouched.
+// Headers of another version (checked at build time: the library loaded must be the one built
+// against, Debian 12's libfastrtps.so.2.9 is 2.9.1) pass ::remove_participant through untouched.
 constexpr bool kAuthInfoLayoutKnown = FASTRTPS_VERSION_MAJOR == 2 && FASTRTPS_VERSION_MINOR == 9 && FASTRTPS_VERSION_MICRO == 1;
 constexpr std::size_t kAuthInfoEventOffset = 40;
 constexpr std::size_t kAuthInfoSize = 48;
@@ -179,14 +180,14 @@ extern "C" int edgefly_guard_decode_rtps_submessage(const void* self, void* mess
 
 extern "C" void edgefly_guard_remove_participant(void* self, const void* participant_data) {
   static const auto fn = reinterpret_cast<RemoveParticipantFn>(original(EDGEFLY_SM_REMOVE_PARTICIPANT));
-  static const bool off = deferral_off();
-  g_calls.fetch_add(1, std::memory_order_relaxed);
+  static const bool off = deferral_off();  // not counted in calls(): deferred_destructions() shows this path
   if (off || !kAuthInfoLayoutKnown) return fn(self, participant_data);
   std::vector<void*> removed;
   {
     struct Scope {
-      explicit Scope(std::vector<void*>* list) { t_removed_auth_infos = list; }
-      ~Scope() { t_removed_auth_infos = nullptr; }
+      explicit Scope(std::vector<void*>* list) : previous(t_removed_auth_infos) { t_removed_auth_infos = list; }
+      ~Scope() { t_removed_auth_infos = previous; }
+      std::vector<void*>* previous;
     } scope(&removed);
     fn(self, participant_data);
   }
@@ -239,9 +240,10 @@ std::string describe() {
   if (deferral_off())
     return "on without the deferral (EDGEFLY_FASTDDS_AUTH_GUARD=no-deferral: ::remove_participant destroys the "
            "authentication info under its lock)";
-  return "on (SecurityManager::match_builtin_endpoints and ::match_builtin_key_exchange_endpoints serialized; "
-         "::register_local_reader / _writer exclusive of ::decode_rtps_submessage; ::remove_participant's "
-         "authentication info destroyed after its lock)";
+  return std::string("on (SecurityManager::match_builtin_endpoints and ::match_builtin_key_exchange_endpoints "
+                     "serialized; ::register_local_reader / _writer exclusive of ::decode_rtps_submessage; ") +
+         (kAuthInfoLayoutKnown ? "::remove_participant's authentication info destroyed after its lock)"
+                               : "::remove_participant passed through: built against Fast DDS other than 2.9.1)");
 }
 
 }  // namespace edgefly::fastdds_auth_guard

@@ -20,9 +20,16 @@ source "$(dirname "$0")/lib.sh"
 rounds="${STRESS_ROUNDS:-10}"
 pki=$(make_pki)
 out="$work/stress.out"
+# The watchdog's control: a phase made to outlast --hang-s is reported, and this script's check sees it.
+rc=0
+timeout 60 edgefly-sec-discovery-stress --pki "$pki" --participants 2 --rounds 1 --timeout 1 --hang-s 2 --stall-s 30 \
+  --domain-id 70 > "$work/stall.out" 2>&1 || rc=$?
+stalled=$(grep -m1 -o "stress: HUNG: round 0 did not finish its phase 'stall'" "$work/stall.out") && [ "$rc" = 3 ] ||
+  { cat "$work/stall.out"; fail "the watchdog did not report a phase held past --hang-s (exit $rc)"; }
+ok "watchdog control: ${stalled#stress: } (exit 3)"
 rc=0
 timeout 300 edgefly-sec-discovery-stress --pki "$pki" --participants "${STRESS_PARTICIPANTS:-8}" --rounds "$rounds" \
-  --churn "${STRESS_CHURN:-20}" --domain-id 70 > "$out" 2>&1 || rc=$?
+  --churn "${STRESS_CHURN:-20}" --hang-s 45 --domain-id 70 > "$out" 2>&1 || rc=$?
 cat "$out"
 hung=$(grep -m1 -o 'stress: HUNG: .*' "$out") && fail "${hung#stress: } (exit $rc)"
 grep -q '^\*\*\* fatal signal' "$out" && fail "the stress tool crashed ($(grep -m1 -o 'fatal signal [A-Z]*' "$out"), exit $rc): its stack is above"

@@ -3,7 +3,7 @@
 // and waits until every reader has matched every writer (N each: the N - 1 remote ones and its own
 // participant's). It repeats this for R rounds and prints one line per round and a summary the
 // tests parse:
-//   stress summary: rounds=R complete=C participants=N worst_match_s=X incomplete_pairs=P guard=on|off guard_calls=K deferred=D
+//   stress summary: rounds=R complete=C participants=N worst_match_s=X incomplete_pairs=P churn_incomplete_pairs=Q guard=on|off guard_calls=K deferred=D
 // (guard_calls: Fast DDS's calls that went through the guard, locked or not; > 0 shows it is on the path;
 // deferred: leaving participants' authentication infos the guard destroyed after
 // SecurityManager::remove_participant's lock, > 0 shows the deadlock's path goes through it).
@@ -11,17 +11,18 @@
 // run the handshakes of several remote participants on several threads at once: the race that
 // edgefly's auth guard (components/common/src/fastdds_auth_guard.cpp) serializes. With
 // EDGEFLY_FASTDDS_AUTH_GUARD=off the same run shows what the guard prevents.
-// --churn K: once a round has matched, every participant creates K more readers at once, each on
-// its own thread, while the others' protected discovery traffic arrives (the second race the guard
+// --churn K: once a round has matched, every participant creates K more readers, all participants
+// at once (one thread each), while the others' protected discovery traffic arrives (the second race the guard
 // closes: a registration growing a participant's crypto handle list under a receive thread's
 // lookup in it; without the guard that reads freed memory, e.g. a SIGSEGV). The round is complete
 // when these readers too have matched every writer, and only then torn down: deleting endpoints
 // and participants while the churn's discovery traffic is still in flight runs into two defects of
 // Fast DDS 2.9.1 that edgefly does not guard against (docs/security.md, "Tearing down under
 // discovery load"); --no-settle does it anyway, to reproduce them.
-// A watchdog ends a phase (create, match, churn, tear down) that has not finished in --hang-s: it
-// names the round and the phase, prints every thread's stack and, for each thread waiting for a
-// mutex or rwlock, the thread that owns it (when gdb is installed), and exits 3.
+// A watchdog ends a phase (create, match, churn, churn match, tear down) that has not finished in
+// --hang-s: it names the round and the phase, prints every thread's stack and, for each thread
+// waiting for a mutex or rwlock, the thread that owns it (with gdb installed; the owners need glibc's
+// debug symbols, libc6-dbg), and exits 3. --stall-s tests it.
 // Exit 0: every round complete; 1: a round timed out with pairs unmatched; 2: bad arguments; 3: hung.
 #include "edgefly/common/app.hpp"
 #include "edgefly/common/dds.hpp"
@@ -67,16 +68,19 @@ int missing_pairs(const std::vector<Member>& members) {
 }
 
 // The phase the main thread is in, and since when; the watchdog thread reads them.
+// Static storage: the detached watchdog may still run while main returns.
 struct Phase {
   std::atomic<int> round{0};
   std::atomic<const char*> name{"start"};
   std::atomic<std::int64_t> since_ns{0};
+  std::atomic<bool> done{false};
   void enter(int r, const char* n) {
+    since_ns = Clock::now().time_since_epoch().count();
     round = r;
     name = n;
-    since_ns = Clock::now().time_since_epoch().count();
   }
 };
+Phase g_phase;
 
 // gdb (Python): each thread blocked in pthread_mutex_lock / pthread_rwlock_*lock, the lock and its
 // owner (a mutex's __owner is the owning thread's LWP; a rwlock records only its writer).
@@ -105,13 +109,14 @@ for th in gdb.selected_inferior().threads():
 
 [[noreturn]] void report_hang(const Phase& phase, double hang_s) {
   std::cout << "stress: HUNG: round " << phase.round.load() << " did not finish its phase '" << phase.name.load()
-            << "' in " << hang_s << " s (a deadlock: docs/security.md, \"A deadlock on leaving\")" << std::endl;
+            << "' in " << hang_s << " s (the Fast DDS hangs known here: docs/security.md)" << std::endl;
   if (std::system("command -v gdb > /dev/null 2>&1") == 0) {
     prctl(PR_SET_PTRACER, PR_SET_PTRACER_ANY, 0, 0, 0);
     const std::string py = "/tmp/edgefly-stress-locks-" + std::to_string(getpid()) + ".py";
     std::ofstream(py) << kLockOwnersPy;
     const std::string cmd = "gdb -p " + std::to_string(getpid()) + " -batch -ex 'set pagination off' -ex 'thread apply all bt' -x " +
-                            py + " 2>&1 | grep -E '^(Thread|#|lock: )'; rm -f " + py;
+                            py + " > " + py + ".out 2>&1; echo \"stress: gdb exit $?\"; grep -E '^(Thread|#|lock: |warning: |Error)' " + py +
+                            ".out; rm -f " + py + " " + py + ".out";
     std::cout << "stress: every thread's stack:" << std::endl;
     std::system(cmd.c_str());
   } else {
@@ -144,10 +149,18 @@ int main(int argc, char** argv) {
   cli.add_flag("!--no-settle", settle,
                "tear a round down 0.3 s after its churn instead of once every churned reader has matched "
                "(reproduces Fast DDS 2.9.1's teardown races: docs/security.md)");
-  cli.add_option("--hang-s", hang_s, "seconds a phase may take before the watchdog reports a hang")
-      ->check(CLI::Range(20.0, 600.0));
+  cli.add_option("--hang-s", hang_s, "seconds a phase may take before the watchdog reports a hang (> --timeout)")
+      ->check(CLI::Range(1.0, 600.0));
+  double stall_s = 0.0;
+  cli.add_option("--stall-s", stall_s, "test of the watchdog: stay this long in a phase 'stall' before round 1")
+      ->check(CLI::Range(0.0, 600.0));
   cli.add_option("--role", role, "identity of every participant (its grant must cover rt/*/test/*)");
   CLI11_PARSE(cli, argc, argv);
+  if (hang_s <= timeout_s) {
+    std::cerr << "edgefly-sec-discovery-stress: --hang-s " << hang_s << " is not longer than --timeout " << timeout_s
+              << ": a round's match phases take up to --timeout, so the watchdog would call them hung; raise --hang-s\n";
+    return 2;
+  }
   edgefly::app::install_crash_reporter();
 
   edgefly::dds::ParticipantOptions options;
@@ -161,18 +174,23 @@ int main(int argc, char** argv) {
             << ", auth guard " << (guard ? "on" : "off") << " (" << edgefly::fastdds_auth_guard::describe() << ")"
             << std::endl;
 
-  Phase phase;
+  Phase& phase = g_phase;
   phase.enter(0, "start");
-  std::thread watchdog([&phase, hang_s] {
-    for (;;) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(500));
-      const auto since = Clock::time_point(Clock::duration(phase.since_ns.load()));
-      if (std::chrono::duration<double>(Clock::now() - since).count() > hang_s) report_hang(phase, hang_s);
+  std::thread watchdog([hang_s] {
+    while (!g_phase.done) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      const auto since = Clock::time_point(Clock::duration(g_phase.since_ns.load()));
+      if (!g_phase.done && std::chrono::duration<double>(Clock::now() - since).count() > hang_s) report_hang(g_phase, hang_s);
     }
   });
   watchdog.detach();
 
-  int complete = 0, incomplete_pairs = 0;
+  if (stall_s > 0) {
+    phase.enter(0, "stall");
+    std::this_thread::sleep_for(std::chrono::duration<double>(stall_s));
+  }
+
+  int complete = 0, incomplete_pairs = 0, churn_incomplete_pairs = 0;
   double worst_s = 0.0;
   for (int r = 1; r <= rounds; ++r) {
     phase.enter(r, "create");
@@ -228,25 +246,31 @@ int main(int argc, char** argv) {
         for (const auto& m : members) n += std::max(0, readers_per_writer - m.writer->matched());
         return n;
       };
+      // Settling cannot succeed in a round whose own pairs did not all match: not waited for then.
+      const bool wait = settle && missing == 0;
+      const auto s0 = Clock::now();
       churn_missing = churn_missing_pairs();
-      while (settle && churn_missing > 0 && std::chrono::duration<double>(Clock::now() - c0).count() < timeout_s) {
+      while (wait && churn_missing > 0 && std::chrono::duration<double>(Clock::now() - s0).count() < timeout_s) {
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
         churn_missing = churn_missing_pairs();
       }
+      const double settle_s = std::chrono::duration<double>(Clock::now() - s0).count();
+      std::cout << "round " << r << ": churn, " << churn * participants << " readers created in " << created_s << " s";
       if (!settle) {
         std::this_thread::sleep_for(std::chrono::milliseconds(300));  // their discovery traffic still arriving
         churn_missing = 0;
-      }
-      std::cout << "round " << r << ": churn, " << churn * participants << " readers created in " << created_s << " s";
-      if (!settle)
         std::cout << ", torn down unsettled (--no-settle)" << std::endl;
-      else if (churn_missing == 0)
+      } else if (!wait) {
+        churn_missing = 0;
+        std::cout << ", not waited for (the round's own pairs did not all match)" << std::endl;
+      } else if (churn_missing == 0) {
         std::cout << ", settled (each matched " << participants << " writers, each writer " << readers_per_writer
-                  << " readers) in " << std::chrono::duration<double>(Clock::now() - c0).count() << " s" << std::endl;
-      else
-        std::cout << ", INCOMPLETE: " << churn_missing << " (reader, writer) pairs unmatched after " << timeout_s << " s"
-                  << std::endl;
-      incomplete_pairs += churn_missing;
+                  << " readers) " << settle_s << " s later" << std::endl;
+      } else {
+        std::cout << ", INCOMPLETE: " << churn_missing << " (reader, writer) pairs unmatched " << timeout_s
+                  << " s later" << std::endl;
+      }
+      churn_incomplete_pairs += churn_missing;
     }
     if (missing == 0 && churn_missing == 0) {
       ++complete;
@@ -259,8 +283,10 @@ int main(int argc, char** argv) {
     for (auto& m : members) { m.reader.reset(); m.writer.reset(); }
     members.clear();
   }
+  phase.done = true;
   std::cout << "stress summary: rounds=" << rounds << " complete=" << complete << " participants=" << participants
-            << " worst_match_s=" << worst_s << " incomplete_pairs=" << incomplete_pairs << " guard=" << (guard ? "on" : "off")
+            << " worst_match_s=" << worst_s << " incomplete_pairs=" << incomplete_pairs
+            << " churn_incomplete_pairs=" << churn_incomplete_pairs << " guard=" << (guard ? "on" : "off")
             << " guard_calls=" << edgefly::fastdds_auth_guard::calls()
             << " deferred=" << edgefly::fastdds_auth_guard::deferred_destructions() << std::endl;
   return complete == rounds ? 0 : 1;
