@@ -81,6 +81,10 @@ struct RelayNode::Impl {
   dds::AttitudeWriter out_writer;
   dds::RelayStatusWriter status_writer;
   dds::LoopTimingWriter timing_writer;
+  // The MPC reads both: written off the relay's cycle (and off its mutex), so that a first send to
+  // a restarted MPC, which can wait in Fast DDS for a third of a second, never stops the relay.
+  dds::OffThreadWriter<edgefly::msg::RelayStatus, edgefly::msg::RelayStatusPubSubType> status_post;
+  dds::OffThreadWriter<edgefly::msg::LoopTiming, edgefly::msg::LoopTimingPubSubType> timing_post;
   std::unique_ptr<dds::MpcCommandReader> cmd_reader;
   std::unique_ptr<dds::OdometryReader> odom_reader;
   std::unique_ptr<dds::ReferenceReader> ref_reader;
@@ -105,7 +109,9 @@ RelayNode::Impl::Impl(app::Context& c, const NodeConfig& cfg)
       status_every(std::max(1, static_cast<int>(cfg.rate_hz / cfg.status_rate_hz))),
       out_writer(c.participant(), c.topic("command/roll_pitch_yawrate_thrust"), dds::Qos::state()),
       status_writer(c.participant(), c.topic("relay/status"), dds::Qos::status()),
-      timing_writer(c.participant(), c.topic("relay/loop_timing"), dds::Qos::stream(50)) {
+      timing_writer(c.participant(), c.topic("relay/loop_timing"), dds::Qos::stream(50)),
+      status_post(status_writer, 4),
+      timing_post(timing_writer, 64) {
   for (int r = 0; r < kRejectReasons; ++r)
     m_rejected[static_cast<std::size_t>(r)] =
         &ctx.metrics().counter("edgefly_relay_commands_rejected_total", "commands rejected",
@@ -157,7 +163,7 @@ void RelayNode::Impl::on_command(const edgefly::msg::MpcCommand& m) {
   }
   if (r.timed) {
     m_rtt.observe(r.timing.rtt_ms);
-    timing_writer.write(cycle.timing_msg());
+    timing_post.post(cycle.timing_msg());
   }
 }
 
@@ -219,7 +225,7 @@ void RelayNode::Impl::tick() {
     m_state.set(static_cast<double>(relay.state()));
     m_switches.set(static_cast<double>(relay.controller_switches()));
     m_odom_rejected.set(static_cast<double>(relay.counters().odom_rejected));
-    if (tick_count % status_every == 0) status_writer.write(cycle.status(now));
+    if (tick_count % status_every == 0) status_post.post(cycle.status(now));
   }
   ++tick_count;
   out_writer.write(cycle.attitude_msg());  // only the ticking thread writes it

@@ -17,14 +17,17 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/rtps/common/SerializedPayload.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <utility>
 #include <map>
 #include <memory>
+#include <thread>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -378,6 +381,69 @@ class Decoder {
  private:
   PubSubType type_;
   Msg msg_;
+};
+
+
+/// Writes a Writer's samples from a thread of its own, so that the caller never waits inside
+/// DataWriter::write. A control loop needs it for writers whose readers can restart: Fast DDS 2.9.1
+/// opens a shared-memory port on the first send to it and runs the port's health check there,
+/// which can sleep a third of healthy_check_timeout_ms (333 ms) before it returns
+/// (docs/resilience.md, "Not done, and known limits"). Asynchronous publishing would move the send
+/// to Fast DDS's flow-controller thread instead, which 2.9.1 can deadlock (docs/security.md).
+/// post() queues a copy (at most `capacity`; when full, the oldest is dropped and counted);
+/// destruction writes what is queued, then joins.
+template <class Msg, class PubSubType>
+class OffThreadWriter {
+ public:
+  OffThreadWriter(Writer<Msg, PubSubType>& writer, std::size_t capacity)
+      : writer_(writer), capacity_(std::max<std::size_t>(1, capacity)), thread_([this] { run(); }) {}
+  ~OffThreadWriter() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    cv_.notify_one();
+    thread_.join();
+  }
+  OffThreadWriter(const OffThreadWriter&) = delete;
+  OffThreadWriter& operator=(const OffThreadWriter&) = delete;
+
+  void post(const Msg& msg) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (queue_.size() >= capacity_) {
+        queue_.pop_front();
+        dropped_.fetch_add(1, std::memory_order_relaxed);
+      }
+      queue_.push_back(msg);
+    }
+    cv_.notify_one();
+  }
+  /// Samples dropped because the writing thread had fallen `capacity` behind.
+  std::uint64_t dropped() const { return dropped_.load(std::memory_order_relaxed); }
+
+ private:
+  void run() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    for (;;) {
+      cv_.wait(lock, [this] { return stop_ || !queue_.empty(); });
+      if (queue_.empty()) return;  // stop_ and nothing left to write
+      Msg msg = std::move(queue_.front());
+      queue_.pop_front();
+      lock.unlock();
+      writer_.write(msg);
+      lock.lock();
+    }
+  }
+
+  Writer<Msg, PubSubType>& writer_;
+  const std::size_t capacity_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<Msg> queue_;
+  bool stop_ = false;
+  std::atomic<std::uint64_t> dropped_{0};
+  std::thread thread_;  // last: started once everything above exists
 };
 
 }  // namespace edgefly::dds
